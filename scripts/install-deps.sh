@@ -1,0 +1,22 @@
+#!/usr/bin/env bash
+# Installs every Debian 12 package mast needs to build, test and draw figures.
+# Idempotent; run as root (or through sudo) on a fresh Debian 12 machine.
+set -euo pipefail
+packages=(
+  build-essential cmake pkg-config git ca-certificates
+  coinor-libipopt-dev      # Ipopt 3.11: interior-point NLP solver (found through pkg-config)
+  libnlopt-cxx-dev         # NLopt: SLSQP/MMA, COBYLA/BOBYQA, global methods
+  libeigen3-dev            # dense/sparse linear algebra and AutoDiffScalar
+  libcgal-dev              # exact 2-D geometry for visibility cones
+  libtomlplusplus-dev      # TOML configs with source positions for error messages
+  nlohmann-json3-dev       # summary.json writing and CLI --json
+  libcli11-dev             # the command line
+  libgtest-dev             # tests
+  libbenchmark-dev         # benchmarks
+  python3-matplotlib python3-numpy   # figures, drawn from the CSV results
+)
+SUDO=""
+if [ "$(id -u)" -ne 0 ]; then SUDO="sudo"; fi
+export DEBIAN_FRONTEND=noninteractive
+$SUDO apt-get update -qq
+$SUDO apt-get install -y -qq --no-install-recommends "${packages[@]}"

@@ -1,0 +1,6 @@
+find_package(benchmark REQUIRED)
+file(GLOB MAST_BENCH_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cpp)
+if(MAST_BENCH_SOURCES)
+  add_executable(mast_bench ${MAST_BENCH_SOURCES})
+  target_link_libraries(mast_bench PRIVATE mast_problems benchmark::benchmark benchmark::benchmark_main)
+endif()
