@@ -1,0 +1,255 @@
+#include "experiments/config/config_table.hpp"
+
+#include <cmath>
+#include <fstream>
+#include <sstream>
+#include <toml++/toml.h>
+
+namespace mast::experiments {
+namespace {
+
+std::string position(const std::string& file, const toml::source_region& src) {
+  std::ostringstream out;
+  out << file << ":" << src.begin.line << ":" << src.begin.column;
+  return out.str();
+}
+
+std::string type_name(const toml::node& node) {
+  switch (node.type()) {
+    case toml::node_type::table: return "a table";
+    case toml::node_type::array: return "an array";
+    case toml::node_type::string: return "a string";
+    case toml::node_type::integer: return "an integer";
+    case toml::node_type::floating_point: return "a number";
+    case toml::node_type::boolean: return "a boolean";
+    default: return "a date/time";
+  }
+}
+
+std::string render(const toml::node& node) {
+  std::ostringstream out;
+  if (auto s = node.as_string()) {
+    out << '"' << s->get() << '"';
+  } else if (node.is_table()) {
+    out << "{...}";
+  } else if (node.is_array()) {
+    out << toml::toml_formatter{*node.as_array()};
+  } else {
+    node.visit([&](auto&& v) {
+      if constexpr (toml::is_value<decltype(v)>) out << v;
+    });
+  }
+  return out.str();
+}
+
+}  // namespace
+
+ConfigTable::ConfigTable(std::shared_ptr<State> state, const toml::table* table, std::string prefix)
+    : state_(std::move(state)), table_(table), prefix_(std::move(prefix)) {}
+
+ConfigTable::~ConfigTable() = default;
+
+ConfigTable ConfigTable::parse(const std::string& text, const std::string& source_name) {
+  auto state = std::make_shared<State>();
+  state->source_name = source_name;
+  try {
+    state->root = std::make_shared<toml::table>(toml::parse(text, source_name));
+  } catch (const toml::parse_error& e) {
+    throw InputError(position(source_name, e.source()) + ": invalid TOML: " +
+                     std::string(e.description()));
+  }
+  const toml::table* root = state->root.get();
+  return ConfigTable(std::move(state), root, "");
+}
+
+ConfigTable ConfigTable::load(const std::filesystem::path& file) {
+  std::ifstream in(file, std::ios::binary);
+  if (!in) throw InputError(file.string() + ": cannot open config file");
+  std::ostringstream text;
+  text << in.rdbuf();
+  return parse(text.str(), file.string());
+}
+
+std::string ConfigTable::path_of(const std::string& key) const {
+  return prefix_.empty() ? key : prefix_ + "." + key;
+}
+
+std::string ConfigTable::where(const std::string& key) const {
+  if (!key.empty()) {
+    for (auto&& [k, v] : *table_) {
+      if (k.str() == key) return position(state_->source_name, k.source());
+    }
+  }
+  return position(state_->source_name, table_->source());
+}
+
+const toml::node* ConfigTable::find(const std::string& key) const {
+  const toml::node* node = table_->get(key);
+  if (node) state_->read.insert(node);
+  return node;
+}
+
+bool ConfigTable::has(const std::string& key) const { return table_->get(key) != nullptr; }
+
+const toml::node& ConfigTable::require(const std::string& key) const {
+  const toml::node* node = find(key);
+  if (!node) {
+    throw InputError(where() + ": missing required key '" + path_of(key) + "'" +
+                     (prefix_.empty() ? std::string() : " in table [" + prefix_ + "]"));
+  }
+  return *node;
+}
+
+std::string ConfigTable::value_text(const std::string& key) const {
+  const toml::node* node = table_->get(key);
+  return node ? render(*node) : "<missing>";
+}
+
+void ConfigTable::fail(const std::string& key, const std::string& what) const {
+  throw InputError(where(key) + ": key '" + path_of(key) + "' = " + value_text(key) + " " + what);
+}
+
+double ConfigTable::to_number(const std::string& key, const toml::node& node) const {
+  if (auto v = node.as_floating_point()) return v->get();
+  if (auto v = node.as_integer()) return static_cast<double>(v->get());
+  fail(key, "is " + type_name(node) + ", expected a number");
+}
+
+double ConfigTable::number(const std::string& key, const Range& range) const {
+  const double v = to_number(key, require(key));
+  if (!range.contains(v)) fail(key, "is out of range: " + range.describe());
+  return v;
+}
+
+double ConfigTable::number_or(const std::string& key, double fallback, const Range& range) const {
+  return has(key) ? number(key, range) : fallback;
+}
+
+long long ConfigTable::integer(const std::string& key, const Range& range) const {
+  const toml::node& node = require(key);
+  auto v = node.as_integer();
+  if (!v) fail(key, "is " + type_name(node) + ", expected an integer");
+  if (!range.contains(static_cast<double>(v->get()))) {
+    fail(key, "is out of range: " + range.describe());
+  }
+  return v->get();
+}
+
+long long ConfigTable::integer_or(const std::string& key, long long fallback,
+                                  const Range& range) const {
+  return has(key) ? integer(key, range) : fallback;
+}
+
+bool ConfigTable::boolean_or(const std::string& key, bool fallback) const {
+  if (!has(key)) return fallback;
+  const toml::node& node = require(key);
+  auto v = node.as_boolean();
+  if (!v) fail(key, "is " + type_name(node) + ", expected true or false");
+  return v->get();
+}
+
+std::string ConfigTable::string(const std::string& key) const {
+  const toml::node& node = require(key);
+  auto v = node.as_string();
+  if (!v) fail(key, "is " + type_name(node) + ", expected a string");
+  return v->get();
+}
+
+std::string ConfigTable::string_or(const std::string& key, const std::string& fallback) const {
+  return has(key) ? string(key) : fallback;
+}
+
+std::string ConfigTable::choice(const std::string& key,
+                                const std::vector<std::string>& allowed) const {
+  std::string v = string(key);
+  for (const auto& a : allowed) {
+    if (a == v) return v;
+  }
+  std::string list;
+  for (const auto& a : allowed) list += (list.empty() ? "" : ", ") + ("\"" + a + "\"");
+  fail(key, "is not one of " + list);
+}
+
+std::string ConfigTable::choice_or(const std::string& key, const std::string& fallback,
+                                   const std::vector<std::string>& allowed) const {
+  return has(key) ? choice(key, allowed) : fallback;
+}
+
+std::vector<double> ConfigTable::numbers(const std::string& key, const Range& range,
+                                         std::size_t min_size, std::size_t max_size) const {
+  const toml::node& node = require(key);
+  auto arr = node.as_array();
+  if (!arr) fail(key, "is " + type_name(node) + ", expected an array of numbers");
+  if (arr->size() < min_size || arr->size() > max_size) {
+    std::ostringstream limit;
+    limit << "has " << arr->size() << " elements, expected ";
+    if (min_size == max_size) limit << min_size;
+    else if (max_size == static_cast<std::size_t>(-1)) limit << "at least " << min_size;
+    else limit << "between " << min_size << " and " << max_size;
+    fail(key, limit.str());
+  }
+  std::vector<double> out;
+  out.reserve(arr->size());
+  for (std::size_t i = 0; i < arr->size(); ++i) {
+    const toml::node& el = *arr->get(i);
+    double v = 0;
+    if (auto f = el.as_floating_point()) v = f->get();
+    else if (auto n = el.as_integer()) v = static_cast<double>(n->get());
+    else fail(key, "has element " + std::to_string(i) + " that is " + type_name(el) +
+                   ", expected a number");
+    if (!range.contains(v)) {
+      fail(key, "has element " + std::to_string(i) + " = " + render(el) +
+                " out of range: " + range.describe());
+    }
+    out.push_back(v);
+  }
+  return out;
+}
+
+ConfigTable ConfigTable::table(const std::string& key) const {
+  const toml::node& node = require(key);
+  auto t = node.as_table();
+  if (!t) fail(key, "is " + type_name(node) + ", expected a table [" + path_of(key) + "]");
+  return ConfigTable(state_, t, path_of(key));
+}
+
+std::optional<ConfigTable> ConfigTable::optional_table(const std::string& key) const {
+  if (!has(key)) return std::nullopt;
+  return table(key);
+}
+
+std::vector<ConfigTable> ConfigTable::tables(const std::string& key) const {
+  const toml::node& node = require(key);
+  auto arr = node.as_array();
+  if (!arr || !arr->is_array_of_tables()) {
+    fail(key, "is " + type_name(node) + ", expected an array of tables [[" + path_of(key) + "]]");
+  }
+  std::vector<ConfigTable> out;
+  for (std::size_t i = 0; i < arr->size(); ++i) {
+    const toml::node* el = arr->get(i);
+    state_->read.insert(el);
+    out.push_back(ConfigTable(state_, el->as_table(),
+                              path_of(key) + "[" + std::to_string(i) + "]"));
+  }
+  return out;
+}
+
+void ConfigTable::check_unread(const toml::table& table, const std::string& prefix) const {
+  for (auto&& [k, v] : table) {
+    const std::string path = prefix.empty() ? std::string(k.str()) : prefix + "." + std::string(k.str());
+    if (!state_->read.count(&v)) {
+      throw InputError(position(state_->source_name, k.source()) + ": unknown key '" + path +
+                       "' = " + render(v) + " (not used by this experiment; check its spelling)");
+    }
+    if (auto t = v.as_table()) check_unread(*t, path);
+    if (auto a = v.as_array(); a && a->is_array_of_tables()) {
+      for (std::size_t i = 0; i < a->size(); ++i) {
+        check_unread(*a->get(i)->as_table(), path + "[" + std::to_string(i) + "]");
+      }
+    }
+  }
+}
+
+void ConfigTable::finish() const { check_unread(*table_, prefix_); }
+
+}  // namespace mast::experiments

@@ -1,0 +1,89 @@
+#include "experiments/results/output_directory.hpp"
+
+#include <cerrno>
+#include <cstdio>
+#include <cstring>
+#include <fcntl.h>
+#include <stdexcept>
+#include <unistd.h>
+
+namespace mast::experiments {
+namespace fs = std::filesystem;
+namespace {
+
+[[noreturn]] void fail_errno(const std::string& what, const fs::path& path) {
+  throw std::runtime_error(what + " " + path.string() + ": " + std::strerror(errno));
+}
+
+// renameat2(RENAME_EXCHANGE) swaps two paths in one step; glibc 2.36 declares it in <stdio.h>.
+bool exchange(const fs::path& a, const fs::path& b) {
+  return ::renameat2(AT_FDCWD, a.c_str(), AT_FDCWD, b.c_str(), RENAME_EXCHANGE) == 0;
+}
+
+}  // namespace
+
+void write_file_atomically(const fs::path& path, const std::string& content) {
+  const fs::path tmp = path.parent_path() / ("." + path.filename().string() + ".tmp-" +
+                                             std::to_string(::getpid()));
+  const int fd = ::open(tmp.c_str(), O_WRONLY | O_CREAT | O_TRUNC | O_CLOEXEC, 0644);
+  if (fd < 0) fail_errno("cannot create", tmp);
+  std::size_t done = 0;
+  while (done < content.size()) {
+    const ssize_t n = ::write(fd, content.data() + done, content.size() - done);
+    if (n < 0) {
+      if (errno == EINTR) continue;
+      const int saved = errno;
+      ::close(fd);
+      ::unlink(tmp.c_str());
+      errno = saved;
+      fail_errno("cannot write", tmp);
+    }
+    done += static_cast<std::size_t>(n);
+  }
+  if (::fsync(fd) != 0 || ::close(fd) != 0) {
+    ::unlink(tmp.c_str());
+    fail_errno("cannot flush", tmp);
+  }
+  if (::rename(tmp.c_str(), path.c_str()) != 0) {
+    ::unlink(tmp.c_str());
+    fail_errno("cannot rename into", path);
+  }
+}
+
+StagedOutput::StagedOutput(fs::path destination) : destination_(std::move(destination)) {
+  if (destination_.filename().empty()) destination_ = destination_.parent_path();
+  fs::path parent = destination_.parent_path();
+  if (parent.empty()) parent = ".";
+  fs::create_directories(parent);
+  staging_ = parent / ("." + destination_.filename().string() + ".partial-" +
+                       std::to_string(::getpid()));
+  fs::remove_all(staging_);
+  fs::create_directory(staging_);
+}
+
+StagedOutput::~StagedOutput() {
+  if (!committed_) {
+    std::error_code ec;
+    fs::remove_all(staging_, ec);
+  }
+}
+
+void StagedOutput::write(const std::string& name, const std::string& content) const {
+  write_file_atomically(staging_ / name, content);
+}
+
+void StagedOutput::commit() {
+  if (fs::exists(destination_)) {
+    if (!fs::is_directory(destination_)) {
+      throw std::runtime_error("output path " + destination_.string() + " exists and is not a folder");
+    }
+    if (!exchange(staging_, destination_)) fail_errno("cannot swap results into", destination_);
+    committed_ = true;
+    fs::remove_all(staging_);  // now holds the previous results
+    return;
+  }
+  if (::rename(staging_.c_str(), destination_.c_str()) != 0) fail_errno("cannot move results to", destination_);
+  committed_ = true;
+}
+
+}  // namespace mast::experiments

@@ -1,0 +1,35 @@
+#pragma once
+// Results are written into a staging folder beside the destination and swapped into place only
+// when the run has finished, so a killed or failed run never leaves a half-written result and
+// never overwrites a good one. Single files are written with write-then-rename.
+#include <filesystem>
+#include <string>
+
+namespace mast::experiments {
+
+/// Writes `content` to `path` through a temporary file in the same folder and rename(2).
+void write_file_atomically(const std::filesystem::path& path, const std::string& content);
+
+class StagedOutput {
+ public:
+  /// Creates `<parent>/.<name>.partial-<pid>` for a destination `<parent>/<name>`.
+  explicit StagedOutput(std::filesystem::path destination);
+  StagedOutput(const StagedOutput&) = delete;
+  StagedOutput& operator=(const StagedOutput&) = delete;
+  /// Removes the staging folder unless commit() succeeded.
+  ~StagedOutput();
+
+  const std::filesystem::path& staging() const { return staging_; }
+  const std::filesystem::path& destination() const { return destination_; }
+  void write(const std::string& name, const std::string& content) const;
+  /// Moves the staging folder to the destination (exchanging atomically with an existing one,
+  /// which is then removed).
+  void commit();
+
+ private:
+  std::filesystem::path destination_;
+  std::filesystem::path staging_;
+  bool committed_ = false;
+};
+
+}  // namespace mast::experiments
