@@ -1,0 +1,15 @@
+#pragma once
+// Ipopt back-end (interior point, limited-memory Hessian). Ipopt headers stay in the .cpp.
+#include "solvers/nlp/solver.hpp"
+
+namespace mast::nlp {
+
+class IpoptSolver final : public Solver {
+ public:
+  explicit IpoptSolver(SolverOptions options = {});
+
+ private:
+  Result do_solve(const Problem& problem) const override;
+};
+
+}  // namespace mast::nlp
