@@ -1,0 +1,117 @@
+#include "problems/time_optimal/double_integrator_collocation.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <stdexcept>
+#include <utility>
+
+#include "dynamics/double_integrator.hpp"
+
+namespace mast::problems {
+
+namespace {
+
+/// One local solve from the cubic guess over duration T.
+CollocationTransfer solve_from(double x0, double v0, double xf, double vf, double accel_max,
+                               const CollocationGrid& grid, double T, const nlp::Solver& solver) {
+  using Model = dynamics::DoubleIntegrator1D;
+  MinTimeSpec spec;
+  spec.initial_state = Eigen::Vector2d(x0, v0);
+  spec.final_state = Eigen::Vector2d(xf, vf);
+  spec.input_lower = Eigen::VectorXd::Constant(1, -accel_max);
+  spec.input_upper = Eigen::VectorXd::Constant(1, accel_max);
+  spec.duration_guess = T;
+  spec.duration_max = 100.0 * T + 10.0;
+  spec.grid = grid;
+
+  nlp::Problem problem = min_time_problem<Model>(spec);
+  // A dynamically consistent guess: the cubic through both end states over the guessed
+  // duration (its input may exceed the bound; the solver projects it).
+  {
+    const int points = grid.points();
+    Eigen::VectorXd states(2 * points), inputs(points);
+    for (int p = 0; p < points; ++p) {
+      const double s = grid.fraction(p);
+      const double h00 = 2 * s * s * s - 3 * s * s + 1, h10 = s * s * s - 2 * s * s + s;
+      const double h01 = -2 * s * s * s + 3 * s * s, h11 = s * s * s - s * s;
+      const double d00 = 6 * s * s - 6 * s, d10 = 3 * s * s - 4 * s + 1;
+      const double d01 = -6 * s * s + 6 * s, d11 = 3 * s * s - 2 * s;
+      const double e00 = 12 * s - 6, e10 = 6 * s - 4, e01 = -12 * s + 6, e11 = 6 * s - 2;
+      states(2 * p) = h00 * x0 + h10 * T * v0 + h01 * xf + h11 * T * vf;
+      states(2 * p + 1) = (d00 * x0 + d10 * T * v0 + d01 * xf + d11 * T * vf) / T;
+      inputs(p) = std::clamp((e00 * x0 + e10 * T * v0 + e01 * xf + e11 * T * vf) / (T * T),
+                             -accel_max, accel_max);
+    }
+    problem.set_initial("states", states);
+    problem.set_initial("inputs", inputs);
+  }
+  CollocationTransfer out;
+  out.result = solver.solve(problem);
+  if (out.result.x.size() != problem.num_variables()) return out;
+
+  const Eigen::VectorXd states = problem.block_value("states", out.result.x);
+  out.u = problem.block_value("inputs", out.result.x);
+  out.duration = problem.block_value("duration", out.result.x)(0);
+  const int points = grid.points();
+  out.t.resize(points);
+  out.x.resize(points);
+  out.v.resize(points);
+  for (int p = 0; p < points; ++p) {
+    out.t(p) = grid.fraction(p) * out.duration;
+    out.x(p) = states(2 * p);
+    out.v(p) = states(2 * p + 1);
+  }
+  // The bang-bang input sits on its bounds except near the switch; take the sign of the first
+  // point that is clearly off zero, then the first crossing of zero after it.
+  const double threshold = 0.5 * accel_max;
+  int first = 0;
+  while (first < points && std::abs(out.u(first)) < threshold) ++first;
+  out.switch_time = out.duration;
+  if (first == points) return out;
+  out.u_first = out.u(first) > 0 ? 1 : -1;
+  for (int p = first + 1; p < points; ++p) {
+    if (out.u(p) * out.u_first <= 0) {
+      const double u0 = out.u(p - 1), u1 = out.u(p);
+      const double s = u0 / (u0 - u1);
+      out.switch_time = out.t(p - 1) + s * (out.t(p) - out.t(p - 1));
+      break;
+    }
+  }
+  return out;
+}
+
+}  // namespace
+
+CollocationTransfer min_time_by_collocation(double x0, double v0, double xf, double vf,
+                                            double accel_max, const CollocationGrid& grid,
+                                            const std::string& solver_name,
+                                            const nlp::SolverOptions& options,
+                                            const std::vector<double>& guess_scales) {
+  if (!(accel_max > 0) || !std::isfinite(accel_max)) {
+    throw std::invalid_argument("accel_max = " + std::to_string(accel_max) +
+                                " must be finite and > 0 (m/s^2)");
+  }
+  if (guess_scales.empty()) throw std::invalid_argument("guess_scales must not be empty");
+  const auto solver = nlp::make_solver(solver_name, options);
+  // A duration of the right order that knows nothing of the closed form: time to cancel the
+  // velocity difference plus time to cover the distance from rest.
+  const double base =
+      std::abs(v0 - vf) / accel_max + 2.0 * std::sqrt(std::abs(xf - x0) / accel_max) + 0.1;
+  // Local solves: when the target moves, the durations that reach it can form disjoint
+  // intervals, and a local method started in a gap stops at the start of a later interval.
+  // Several starts, keeping the shortest successful one, avoid that.
+  CollocationTransfer best;
+  int successes = 0;
+  for (std::size_t k = 0; k < guess_scales.size(); ++k) {
+    CollocationTransfer run = solve_from(x0, v0, xf, vf, accel_max, grid, base * guess_scales[k], *solver);
+    const bool ok = run.result.success();
+    successes += ok;
+    const bool better = ok && (successes == 1 || run.duration < best.duration);
+    if (k == 0 || better) best = std::move(run);
+  }
+  best.starts = static_cast<int>(guess_scales.size());
+  best.successful_starts = successes;
+  return best;
+}
+
+}  // namespace mast::problems

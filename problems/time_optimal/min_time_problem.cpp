@@ -1,0 +1,51 @@
+#include "problems/time_optimal/min_time_problem.hpp"
+
+#include <cmath>
+
+namespace mast::problems {
+
+PointStateConstraint::PointStateConstraint(std::string name, std::string states, int point,
+                                           Eigen::VectorXd target)
+    : nlp::ConstraintBlock(std::move(name), {std::move(states)},
+                           Eigen::VectorXd::Zero(target.size()), Eigen::VectorXd::Zero(target.size())),
+      point_(point),
+      target_(std::move(target)) {}
+
+void PointStateConstraint::evaluate(nlp::Blocks x, Eigen::Ref<Eigen::VectorXd> g) const {
+  const auto n = target_.size();
+  g = x[0].segment(point_ * n, n) - target_;
+}
+
+std::vector<nlp::Nonzero> PointStateConstraint::sparsity(int) const {
+  std::vector<nlp::Nonzero> nz;
+  const int n = static_cast<int>(target_.size());
+  for (int i = 0; i < n; ++i) nz.push_back({i, point_ * n + i});
+  return nz;
+}
+
+void PointStateConstraint::jacobian(nlp::Blocks, int, Eigen::Ref<Eigen::VectorXd> values) const {
+  values.setOnes();
+}
+
+void validate_min_time_spec(const MinTimeSpec& spec, int nx, int nu) {
+  const auto need = [](bool ok, const std::string& what) {
+    if (!ok) throw std::invalid_argument("minimum-time problem: " + what);
+  };
+  need(spec.initial_state.size() == nx, "initial_state has " + std::to_string(spec.initial_state.size()) +
+                                            " entries, the model has " + std::to_string(nx) + " states");
+  need(spec.final_state.size() == nx, "final_state has " + std::to_string(spec.final_state.size()) +
+                                          " entries, the model has " + std::to_string(nx) + " states");
+  need(spec.input_lower.size() == nu && spec.input_upper.size() == nu,
+       "input bounds need " + std::to_string(nu) + " entries");
+  need(spec.initial_state.allFinite() && spec.final_state.allFinite(), "states must be finite");
+  need((spec.input_lower.array() < spec.input_upper.array()).all(),
+       "every input_lower must be < input_upper");
+  need(spec.grid.nodes >= 3, "grid.nodes = " + std::to_string(spec.grid.nodes) + " must be >= 3");
+  need(spec.duration_min > 0 && spec.duration_min < spec.duration_max,
+       "need 0 < duration_min < duration_max");
+  need(std::isfinite(spec.duration_guess) && spec.duration_guess >= spec.duration_min &&
+           spec.duration_guess <= spec.duration_max,
+       "duration_guess must lie in [duration_min, duration_max]");
+}
+
+}  // namespace mast::problems
