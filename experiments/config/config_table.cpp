@@ -238,8 +238,10 @@ void ConfigTable::check_unread(const toml::table& table, const std::string& pref
   for (auto&& [k, v] : table) {
     const std::string path = prefix.empty() ? std::string(k.str()) : prefix + "." + std::string(k.str());
     if (!state_->read.count(&v)) {
-      throw InputError(position(state_->source_name, k.source()) + ": unknown key '" + path +
-                       "' = " + render(v) + " (not used by this experiment; check its spelling)");
+      const std::string what = v.is_table() ? "unknown table [" + path + "]"
+                                            : "unknown key '" + path + "' = " + render(v);
+      throw InputError(position(state_->source_name, k.source()) + ": " + what +
+                       " (not used by this experiment; check its spelling)");
     }
     if (auto t = v.as_table()) check_unread(*t, path);
     if (auto a = v.as_array(); a && a->is_array_of_tables()) {

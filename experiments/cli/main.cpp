@@ -1,0 +1,80 @@
+// The `mast` command line. Exit codes: 0 success, 1 a run or solve that failed, 2 bad input.
+#include <CLI/CLI.hpp>
+#include <iostream>
+
+#include "experiments/cli/mintime_command.hpp"
+#include "experiments/config/config_error.hpp"
+#include "experiments/results/provenance.hpp"
+#include "experiments/runner/list_configs.hpp"
+#include "experiments/runner/run_config.hpp"
+
+namespace ex = mast::experiments;
+
+int main(int argc, char** argv) {
+  CLI::App app{"mast: min-max time pursuit, consensus, quadrotor tuning and lane-less traffic, "
+               "posed as optimisation problems"};
+  app.require_subcommand(0, 1);
+  bool show_version = false;
+  app.add_flag("--version", show_version, "Print the version and git revision");
+
+  std::string config_path, out_dir;
+  bool no_plot = false;
+  auto* run = app.add_subcommand("run", "Run an experiment config; writes summary.json, CSVs, figures");
+  run->add_option("config", config_path, "Experiment config (TOML)")->required();
+  run->add_option("--out", out_dir, "Output folder (default: results/<config name>)");
+  run->add_flag("--no-plot", no_plot, "Skip the plotting step");
+
+  std::string validate_path;
+  auto* validate = app.add_subcommand("validate", "Check a config without running it");
+  validate->add_option("config", validate_path, "Experiment config (TOML)")->required();
+
+  auto* list = app.add_subcommand("list", "List the shipped experiment configs");
+
+  ex::MintimeArgs mintime_args;
+  auto* mintime = ex::add_mintime_command(app, mintime_args);
+
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::CallForHelp& e) {
+    return app.exit(e);
+  } catch (const CLI::CallForAllHelp& e) {
+    return app.exit(e);
+  } catch (const CLI::ParseError& e) {
+    std::cerr << "mast: " << e.what() << "\n";
+    return 2;
+  }
+
+  try {
+    if (show_version) {
+      std::cout << "mast " << ex::mast_version() << " (git " << ex::git_revision() << ")\n";
+      return 0;
+    }
+    if (*run) {
+      ex::LoadedConfig loaded = ex::load_config(config_path);
+      ex::RunOptions options;
+      options.out = out_dir;
+      options.plot = !no_plot;
+      return ex::run_config(loaded, options).success ? 0 : 1;
+    }
+    if (*validate) {
+      ex::LoadedConfig loaded = ex::load_config(validate_path);
+      std::cout << validate_path << ": valid " << loaded.kind->name << " config\n";
+      return 0;
+    }
+    if (*list) {
+      for (const auto& c : ex::shipped_configs(ex::experiments_dir())) {
+        std::cout << c.file.string() << "  [" << c.kind << "]  " << c.description << "\n";
+      }
+      return 0;
+    }
+    if (*mintime) return ex::run_mintime_command(mintime_args);
+    std::cout << app.help();
+    return 0;
+  } catch (const ex::InputError& e) {
+    std::cerr << "mast: " << e.what() << "\n";
+    return 2;
+  } catch (const std::exception& e) {
+    std::cerr << "mast: error: " << e.what() << "\n";
+    return 1;
+  }
+}

@@ -1,0 +1,37 @@
+"""Shared helpers for mast's plotting steps: read the CSVs a run wrote, save figures.
+
+Run with Debian's /usr/bin/python3 (python3-matplotlib, python3-numpy)."""
+import csv
+import os
+import sys
+
+import matplotlib
+
+matplotlib.use("Agg")  # no display: figures go to files
+import matplotlib.pyplot as plt  # noqa: E402
+
+
+def read_csv(folder, name):
+    """Returns {column: [float, ...]} of folder/name."""
+    path = os.path.join(folder, name)
+    with open(path, newline="") as f:
+        rows = list(csv.reader(f))
+    if not rows:
+        sys.exit(f"{path}: empty CSV")
+    header, body = rows[0], rows[1:]
+    return {h: [float(r[i]) for r in body] for i, h in enumerate(header)}
+
+
+def save(fig, folder, name):
+    """Writes the figure through a temporary file so a killed plot leaves no half image."""
+    path = os.path.join(folder, name)
+    tmp = os.path.join(folder, "." + name + ".tmp")
+    fig.savefig(tmp, dpi=130, bbox_inches="tight", format=name.rsplit(".", 1)[-1])
+    os.replace(tmp, path)
+    plt.close(fig)
+
+
+def folder_argument():
+    if len(sys.argv) != 2 or not os.path.isdir(sys.argv[1]):
+        sys.exit(f"usage: {sys.argv[0]} RESULTS_FOLDER")
+    return sys.argv[1]

@@ -1,0 +1,31 @@
+#include "experiments/runner/list_configs.hpp"
+
+#include <algorithm>
+
+#include "experiments/runner/run_config.hpp"
+
+namespace mast::experiments {
+namespace fs = std::filesystem;
+
+std::vector<ShippedConfig> shipped_configs(const fs::path& dir) {
+  std::vector<ShippedConfig> out;
+  if (!fs::is_directory(dir)) return out;
+  for (const auto& entry : fs::recursive_directory_iterator(dir)) {
+    if (!entry.is_regular_file() || entry.path().extension() != ".toml") continue;
+    ShippedConfig c;
+    c.file = fs::relative(entry.path(), dir.parent_path());
+    try {
+      LoadedConfig loaded = load_config(entry.path());
+      c.kind = loaded.kind->name;
+      c.description = loaded.description;
+    } catch (const std::exception& e) {
+      c.kind = "invalid";
+      c.description = e.what();
+    }
+    out.push_back(std::move(c));
+  }
+  std::sort(out.begin(), out.end(), [](const auto& a, const auto& b) { return a.file < b.file; });
+  return out;
+}
+
+}  // namespace mast::experiments

@@ -1,0 +1,18 @@
+#pragma once
+// The shipped experiment configs, found under experiments/ with their one-line descriptions.
+#include <filesystem>
+#include <string>
+#include <vector>
+
+namespace mast::experiments {
+
+struct ShippedConfig {
+  std::filesystem::path file;  // relative to the experiments folder's parent
+  std::string kind;
+  std::string description;
+};
+
+/// Every *.toml under `dir`, sorted by path; configs that fail to load are listed with the error.
+std::vector<ShippedConfig> shipped_configs(const std::filesystem::path& dir);
+
+}  // namespace mast::experiments

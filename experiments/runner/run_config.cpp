@@ -1,0 +1,120 @@
+#include "experiments/runner/run_config.hpp"
+
+#include <chrono>
+#include <cstdlib>
+#include <fstream>
+#include <iostream>
+#include <sys/wait.h>
+
+#include "experiments/results/output_directory.hpp"
+#include "experiments/results/provenance.hpp"
+
+namespace mast::experiments {
+namespace fs = std::filesystem;
+namespace {
+
+std::vector<std::string> kind_names() {
+  std::vector<std::string> names;
+  for (const auto& k : experiment_kinds()) names.push_back(k.name);
+  return names;
+}
+
+const ExperimentKind& kind_named(const std::string& name) {
+  for (const auto& k : experiment_kinds()) {
+    if (k.name == name) return k;
+  }
+  throw std::logic_error("unregistered experiment kind " + name);
+}
+
+std::string shell_quote(const std::string& s) {
+  std::string out = "'";
+  for (char c : s) out += (c == '\'') ? std::string("'\\''") : std::string(1, c);
+  return out + "'";
+}
+
+void draw_figures(const std::string& script, const fs::path& folder) {
+  const fs::path path = experiments_dir() / "plot" / script;
+  const char* python_env = std::getenv("MAST_PYTHON");
+  const std::string python = python_env ? python_env : "/usr/bin/python3";
+  const std::string cmd = shell_quote(python) + " " + shell_quote(path.string()) + " " +
+                          shell_quote(folder.string());
+  const int rc = std::system(cmd.c_str());
+  if (rc != 0) {
+    throw std::runtime_error("plotting step failed (exit " +
+                             std::to_string(WIFEXITED(rc) ? WEXITSTATUS(rc) : rc) + "): " + cmd);
+  }
+}
+
+}  // namespace
+
+fs::path experiments_dir() {
+  if (const char* dir = std::getenv("MAST_EXPERIMENTS_DIR")) return dir;
+  return fs::path(MAST_SOURCE_DIR) / "experiments";
+}
+
+LoadedConfig load_config(const fs::path& file) {
+  LoadedConfig loaded;
+  loaded.file = file;
+  ConfigTable root = ConfigTable::load(file);
+  {
+    std::ifstream in(file, std::ios::binary);
+    loaded.text.assign(std::istreambuf_iterator<char>(in), {});
+  }
+  const ConfigTable head = root.table("experiment");
+  loaded.kind = &kind_named(head.choice("kind", kind_names()));
+  loaded.description = head.string_or("description", loaded.kind->description);
+  loaded.seed = static_cast<std::uint64_t>(head.integer_or("seed", 0, Range::non_negative()));
+  loaded.experiment = loaded.kind->parse(root);
+  root.finish();
+  return loaded;
+}
+
+RunOutcome run_config(LoadedConfig& config, const RunOptions& options) {
+  using clock = std::chrono::steady_clock;
+  const fs::path out = options.out.empty() ? fs::path("results") / config.file.stem() : options.out;
+  nlohmann::json summary;
+  summary["experiment"] = {{"kind", config.kind->name},
+                           {"description", config.description},
+                           {"config_file", config.file.string()}};
+  summary["provenance"] = provenance(config.text, config.seed);
+  summary["inputs"] = config.experiment->inputs();
+
+  StagedOutput staged(out);
+  const auto t0 = clock::now();
+  ExperimentResult result = config.experiment->run();
+  const auto t1 = clock::now();
+  nlohmann::json files = nlohmann::json::array();
+  for (const auto& t : result.tables) {
+    staged.write(t.file, t.table.to_csv());
+    files.push_back(t.file);
+  }
+  for (const auto& [file, content] : result.texts) {
+    staged.write(file, content);
+    files.push_back(file);
+  }
+  staged.write(fs::path(config.file).filename().string(), config.text);  // the exact config run
+  double plot_s = 0;
+  nlohmann::json figures = nlohmann::json::array();
+  if (options.plot && !config.kind->plot_script.empty()) {
+    draw_figures(config.kind->plot_script, staged.staging());
+    plot_s = std::chrono::duration<double>(clock::now() - t1).count();
+    for (const auto& entry : fs::directory_iterator(staged.staging())) {
+      const auto ext = entry.path().extension();
+      if (ext == ".png" || ext == ".svg") figures.push_back(entry.path().filename().string());
+    }
+  }
+  summary["outputs"] = result.outputs;
+  summary["status"] = {{"success", result.success}, {"message", result.status}};
+  summary["files"] = {{"tables", files}, {"figures", figures}};
+  summary["timings_s"] = {{"run", std::chrono::duration<double>(t1 - t0).count()},
+                          {"plot", plot_s}};
+  staged.write("summary.json", summary.dump(2) + "\n");  // last: its presence means complete
+  staged.commit();
+  if (!options.quiet) {
+    std::cout << (result.success ? "ok" : "FAILED") << ": " << config.kind->name << " -> "
+              << out.string() << " (" << result.status << ")\n";
+  }
+  return {result.success, result.status, out};
+}
+
+}  // namespace mast::experiments

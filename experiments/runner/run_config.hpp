@@ -1,0 +1,45 @@
+#pragma once
+// From a config file to a committed output folder: load and validate, run, write CSVs, draw
+// figures, write summary.json, and only then swap the folder into place.
+#include <cstdint>
+#include <filesystem>
+#include <memory>
+#include <string>
+
+#include "experiments/runner/experiment.hpp"
+
+namespace mast::experiments {
+
+struct LoadedConfig {
+  std::filesystem::path file;
+  std::string text;
+  const ExperimentKind* kind = nullptr;
+  std::string description;
+  std::uint64_t seed = 0;
+  std::unique_ptr<Experiment> experiment;
+};
+
+/// Parses and validates everything (unknown keys included); throws InputError.
+LoadedConfig load_config(const std::filesystem::path& file);
+
+struct RunOptions {
+  std::filesystem::path out;  // empty: results/<config stem>
+  bool plot = true;
+  bool quiet = false;
+};
+
+struct RunOutcome {
+  bool success = false;
+  std::string status;
+  std::filesystem::path out;
+};
+
+/// Runs a loaded config. Throws std::runtime_error when writing or plotting fails; a failed
+/// experiment (success == false) still commits its results with the failure recorded.
+RunOutcome run_config(LoadedConfig& config, const RunOptions& options);
+
+/// The folder holding the shipped configs and plot scripts (MAST_SOURCE_DIR/experiments unless
+/// the environment variable MAST_EXPERIMENTS_DIR says otherwise).
+std::filesystem::path experiments_dir();
+
+}  // namespace mast::experiments
