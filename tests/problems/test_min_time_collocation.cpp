@@ -42,12 +42,21 @@ TEST(MinTimeCollocation, DerivativesMatchFiniteDifferencesAtRandomPoints) {
 }
 
 TEST(MinTimeCollocation, DrakeDoubleIntegratorTakesTwoSecondsWithOneSwitch) {
-  for (auto scheme : {CollocationScheme::Trapezoidal, CollocationScheme::HermiteSimpson}) {
-    const auto r = problems::min_time_by_collocation(-1, 0, 0, 0, 1, CollocationGrid{101, scheme});
+  // Every back-end that takes equality constraints with gradients; SLSQP is dense, so it gets a
+  // coarser grid.
+  struct Case {
+    const char* solver;
+    CollocationGrid grid;
+  };
+  for (const Case& c : {Case{"ipopt", {101, CollocationScheme::Trapezoidal}},
+                        Case{"ipopt", {101, CollocationScheme::HermiteSimpson}},
+                        Case{"nlopt-slsqp", {41, CollocationScheme::HermiteSimpson}}}) {
+    SCOPED_TRACE(std::string(c.solver) + ", " + std::to_string(c.grid.nodes) + " nodes");
+    const auto r = problems::min_time_by_collocation(-1, 0, 0, 0, 1, c.grid, c.solver);
     ASSERT_TRUE(r.result.success()) << nlp::to_string(r.result.status) << " " << r.result.message;
     // Hermite-Simpson is exact for this piecewise-quadratic trajectory up to the solver
     // tolerance; the trapezoidal rule carries an O(h^2) error in T.
-    const double tol = scheme == CollocationScheme::HermiteSimpson ? 1e-6 : 1e-3;
+    const double tol = c.grid.scheme == CollocationScheme::HermiteSimpson ? 1e-6 : 1e-3;
     EXPECT_NEAR(r.duration, 2.0, 2.0 * tol);
     EXPECT_NEAR(r.switch_time, 1.0, 2.0 * tol);
     EXPECT_EQ(r.u_first, 1);
