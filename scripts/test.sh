@@ -9,17 +9,20 @@ root="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
 bash "$root/scripts/install-deps.sh"
 
 echo "== Release build and tests"
-bash "$root/scripts/build.sh" "$root/build"
-ctest --test-dir "$root/build" --output-on-failure -j "$(nproc)"
+bash "$root/scripts/build.sh" "$root/build" -DMAST_BUILD_TESTS=ON
+ctest --test-dir "$root/build" --output-on-failure --no-tests=error -j "$(nproc)"
 
 if [ "${MAST_SKIP_SANITIZE:-0}" != "1" ]; then
   echo "== Sanitizer build (address, undefined) and tests"
-  bash "$root/scripts/build.sh" "$root/build-asan" -DMAST_SANITIZE=ON -DMAST_BUILD_BENCHMARKS=OFF \
-    -DCMAKE_BUILD_TYPE=RelWithDebInfo
-  export ASAN_OPTIONS="detect_leaks=1:abort_on_error=1:suppressions=$root/tests/sanitizer/lsan.supp"
+  # Debug keeps Eigen's own assertions on; -O1 -g1 keeps the build and the run fast enough.
+  bash "$root/scripts/build.sh" "$root/build-asan" -DMAST_SANITIZE=ON -DMAST_BUILD_TESTS=ON -DMAST_BUILD_BENCHMARKS=OFF \
+    -DCMAKE_BUILD_TYPE=Debug "-DCMAKE_CXX_FLAGS_DEBUG=-O1 -g1"
+  export ASAN_OPTIONS="detect_leaks=1:abort_on_error=1"
   export LSAN_OPTIONS="suppressions=$root/tests/sanitizer/lsan.supp"
   export UBSAN_OPTIONS="print_stacktrace=1:halt_on_error=1"
+  # The sanitizer leg checks memory and UB, not statistics: fewer random cases than the Release leg.
   MAST_PROPERTY_CASES="${MAST_SANITIZE_PROPERTY_CASES:-200}" \
-    ctest --test-dir "$root/build-asan" --output-on-failure -j "$(nproc)"
+  MAST_COLLOCATION_CASES="${MAST_SANITIZE_COLLOCATION_CASES:-50}" \
+    ctest --test-dir "$root/build-asan" --output-on-failure --no-tests=error -j "$(nproc)"
 fi
 echo "== all tests passed"

@@ -9,6 +9,7 @@
 #include "experiments/config/config_error.hpp"
 #include "problems/time_optimal/double_integrator_collocation.hpp"
 #include "solvers/closed_form/time_optimal_transfer.hpp"
+#include "solvers/nlp/solver.hpp"
 
 namespace mast::experiments {
 namespace {
@@ -46,7 +47,8 @@ CLI::App* add_mintime_command(CLI::App& app, MintimeArgs& args) {
   cmd->add_option("--nodes", args.nodes, "Collocation nodes (>= 3)");
   cmd->add_option("--scheme", args.scheme, "Collocation scheme")
       ->check(CLI::IsMember({"trapezoidal", "hermite-simpson"}));
-  cmd->add_option("--solver", args.solver, "NLP back-end for collocation (ipopt, nlopt-slsqp, ...)");
+  cmd->add_option("--solver", args.solver, "NLP back-end for collocation (ipopt, nlopt-slsqp, ...)")
+      ->check(CLI::IsMember(nlp::solver_names()));
   cmd->add_flag("--json", args.json, "Print one JSON object");
   return cmd;
 }

@@ -1,5 +1,6 @@
 #include "experiments/config/config_table.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <fstream>
 #include <sstream>
@@ -91,11 +92,39 @@ const toml::node* ConfigTable::find(const std::string& key) const {
 
 bool ConfigTable::has(const std::string& key) const { return table_->get(key) != nullptr; }
 
+namespace {
+
+std::size_t edit_distance(const std::string& a, const std::string& b) {
+  std::vector<std::size_t> row(b.size() + 1);
+  for (std::size_t j = 0; j <= b.size(); ++j) row[j] = j;
+  for (std::size_t i = 1; i <= a.size(); ++i) {
+    std::size_t diag = row[0];
+    row[0] = i;
+    for (std::size_t j = 1; j <= b.size(); ++j) {
+      const std::size_t up = row[j];
+      row[j] = std::min({row[j] + 1, row[j - 1] + 1, diag + (a[i - 1] == b[j - 1] ? 0 : 1)});
+      diag = up;
+    }
+  }
+  return row[b.size()];
+}
+
+}  // namespace
+
 const toml::node& ConfigTable::require(const std::string& key) const {
   const toml::node* node = find(key);
   if (!node) {
+    // Name a misspelling in this table, with its position, rather than only the table.
+    std::string hint;
+    for (auto&& [k, v] : *table_) {
+      const std::string name(k.str());
+      if (!state_->read.count(&v) && edit_distance(name, key) <= std::max<std::size_t>(2, key.size() / 4)) {
+        hint += (hint.empty() ? "; did you mean it at " : ", or at ") +
+                position(state_->source_name, k.source()) + ": '" + path_of(name) + "'";
+      }
+    }
     throw InputError(where() + ": missing required key '" + path_of(key) + "'" +
-                     (prefix_.empty() ? std::string() : " in table [" + prefix_ + "]"));
+                     (prefix_.empty() ? std::string() : " in table [" + prefix_ + "]") + hint);
   }
   return *node;
 }

@@ -72,17 +72,33 @@ void StagedOutput::write(const std::string& name, const std::string& content) co
   write_file_atomically(staging_ / name, content);
 }
 
-void StagedOutput::commit() {
-  if (fs::exists(destination_)) {
-    if (!fs::is_directory(destination_)) {
-      throw std::runtime_error("output path " + destination_.string() + " exists and is not a folder");
+void StagedOutput::commit_to(const fs::path& destination) {
+  if (fs::exists(destination)) {
+    if (!fs::is_directory(destination)) {
+      throw std::runtime_error("output path " + destination.string() + " exists and is not a folder");
     }
-    if (!exchange(staging_, destination_)) fail_errno("cannot swap results into", destination_);
+    if (exchange(staging_, destination)) {
+      committed_ = true;
+      std::error_code ec;
+      fs::remove_all(staging_, ec);  // now holds the previous results; a leftover is harmless
+      return;
+    }
+    if (errno != EINVAL && errno != ENOSYS) fail_errno("cannot swap results into", destination);
+    // The file system cannot exchange: move the old folder aside first, then replace it.
+    const fs::path aside = staging_.string() + ".previous";
+    if (::rename(destination.c_str(), aside.c_str()) != 0) fail_errno("cannot move aside", destination);
+    if (::rename(staging_.c_str(), destination.c_str()) != 0) {
+      const int saved = errno;
+      ::rename(aside.c_str(), destination.c_str());  // put the previous results back
+      errno = saved;
+      fail_errno("cannot move results to", destination);
+    }
     committed_ = true;
-    fs::remove_all(staging_);  // now holds the previous results
+    std::error_code ec;
+    fs::remove_all(aside, ec);
     return;
   }
-  if (::rename(staging_.c_str(), destination_.c_str()) != 0) fail_errno("cannot move results to", destination_);
+  if (::rename(staging_.c_str(), destination.c_str()) != 0) fail_errno("cannot move results to", destination);
   committed_ = true;
 }
 

@@ -24,7 +24,9 @@ class StagedOutput {
   void write(const std::string& name, const std::string& content) const;
   /// Moves the staging folder to the destination (exchanging atomically with an existing one,
   /// which is then removed).
-  void commit();
+  void commit() { commit_to(destination_); }
+  /// The same into another folder beside the destination (e.g. "<out>.failed").
+  void commit_to(const std::filesystem::path& destination);
 
  private:
   std::filesystem::path destination_;

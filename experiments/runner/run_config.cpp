@@ -55,11 +55,12 @@ fs::path experiments_dir() {
 LoadedConfig load_config(const fs::path& file) {
   LoadedConfig loaded;
   loaded.file = file;
-  ConfigTable root = ConfigTable::load(file);
   {
     std::ifstream in(file, std::ios::binary);
+    if (!in) throw InputError(file.string() + ": cannot open config file");
     loaded.text.assign(std::istreambuf_iterator<char>(in), {});
   }
+  ConfigTable root = ConfigTable::parse(loaded.text, file.string());  // hash and copy match what ran
   const ConfigTable head = root.table("experiment");
   loaded.kind = &kind_named(head.choice("kind", kind_names()));
   loaded.description = head.string_or("description", loaded.kind->description);
@@ -109,12 +110,14 @@ RunOutcome run_config(LoadedConfig& config, const RunOptions& options) {
   summary["timings_s"] = {{"run", std::chrono::duration<double>(t1 - t0).count()},
                           {"plot", plot_s}};
   staged.write("summary.json", summary.dump(2) + "\n");  // last: its presence means complete
-  staged.commit();
+  // A failed experiment is kept for inspection, but never in place of earlier good results.
+  const fs::path target = result.success ? out : fs::path(out.string() + ".failed");
+  staged.commit_to(target);
   if (!options.quiet) {
     std::cout << (result.success ? "ok" : "FAILED") << ": " << config.kind->name << " -> "
-              << out.string() << " (" << result.status << ")\n";
+              << target.string() << " (" << result.status << ")\n";
   }
-  return {result.success, result.status, out};
+  return {result.success, result.status, target};
 }
 
 }  // namespace mast::experiments

@@ -34,8 +34,9 @@ struct RunOutcome {
   std::filesystem::path out;
 };
 
-/// Runs a loaded config. Throws std::runtime_error when writing or plotting fails; a failed
-/// experiment (success == false) still commits its results with the failure recorded.
+/// Runs a loaded config. Throws std::runtime_error when writing or plotting fails (nothing is
+/// committed then). A failed experiment (success == false) commits its results, with the failure
+/// recorded, to "<out>.failed", leaving any earlier results in <out> untouched.
 RunOutcome run_config(LoadedConfig& config, const RunOptions& options);
 
 /// The folder holding the shipped configs and plot scripts (MAST_SOURCE_DIR/experiments unless

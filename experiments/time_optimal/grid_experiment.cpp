@@ -171,6 +171,8 @@ std::unique_ptr<Experiment> parse(const ConfigTable& root) {
     s.k_theta_law[k] = kl[k] / kDegree;
   }
 
+  s.sim.t_max = 60.0;  // the documented defaults, also when [simulation] is absent
+  s.sim.max_switches = 50;
   if (auto sim = root.optional_table("simulation")) {
     s.control_rate_hz = sim->number_or("control_rate_hz", 0.0, Range::between(0.0, 1e5));
     s.sim.sample_interval = sim->number_or("sample_interval_s", 0.01, Range{0.0, 10.0, false, true});
@@ -178,6 +180,17 @@ std::unique_ptr<Experiment> parse(const ConfigTable& root) {
     s.sim.max_switches = static_cast<int>(sim->integer_or("max_switches", 50, Range::between(1, 1e6)));
     s.sim.position_tolerance = sim->number_or("position_tolerance_m", 1e-6, Range::non_negative());
     s.sim.velocity_tolerance = sim->number_or("velocity_tolerance_mps", 1e-6, Range::non_negative());
+    if (s.control_rate_hz > 0 && sim->has("sample_interval_s")) {
+      sim->fail("sample_interval_s", "is not used when control_rate_hz > 0 (samples are the control "
+                                     "instants); remove it");
+    }
+    // Each start stores t_max / interval samples per axis; refuse what cannot fit in memory.
+    const double interval = s.control_rate_hz > 0 ? 1.0 / s.control_rate_hz : s.sim.sample_interval;
+    constexpr double kMaxSamples = 1e7;
+    if (s.sim.t_max / interval > kMaxSamples) {
+      sim->fail("t_max_s", "gives " + std::to_string(s.sim.t_max / interval) +
+                               " samples per start at the chosen rate; the limit is 1e7");
+    }
   }
   if (s.control_rate_hz > 0) {
     s.sampled.control_period = 1.0 / s.control_rate_hz;

@@ -189,3 +189,33 @@ TEST(Cli, KilledRunLeavesNoPartialSummaryAndKeepsThePreviousOne) {
   }
   fs::remove_all(d);
 }
+
+TEST(Cli, MistunedGridRunsAndShowsExtraSwitches) {
+  const fs::path d = temp_dir("mistuned");
+  const std::string config =
+      std::string(MAST_SOURCE_DIR) + "/experiments/time_optimal/tuning_grid_mistuned.toml";
+  const auto r = mast("run " + config + " --no-plot --out " + (d / "m").string());
+  ASSERT_EQ(r.code, 0) << r.out;
+  const auto s = nlohmann::json::parse(slurp(d / "m" / "summary.json"));
+  int most = 0;
+  for (const auto& p : s["outputs"]["points"]) {
+    for (const auto& n : p["switches"]) most = std::max(most, n.get<int>());
+  }
+  EXPECT_GT(most, 1);  // the overestimated k_theta makes the plant overshoot the law's curve
+  EXPECT_FALSE(s["outputs"]["all_at_most_one_switch_per_axis"].get<bool>());
+  fs::remove_all(d);
+}
+
+TEST(Cli, UnknownSolverAndMisspelledKeyAreBadInput) {
+  auto r = mast("mintime --from 0,0 --to 1,0 --umax 1 --method collocation --solver bogus");
+  EXPECT_EQ(r.code, 2) << r.out;
+  const fs::path d = temp_dir("misspelled");
+  std::string typo = slurp(kGridConfig);
+  typo.replace(typo.find("pitch_limit_deg"), 15, "pitch_limt_deg");
+  std::ofstream(d / "typo.toml") << typo;
+  r = mast("validate " + (d / "typo.toml").string());
+  EXPECT_EQ(r.code, 2);
+  EXPECT_NE(r.out.find("did you mean it at"), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("'plant.pitch_limt_deg'"), std::string::npos) << r.out;
+  fs::remove_all(d);
+}
