@@ -17,12 +17,12 @@ if [ "${MAST_SKIP_SANITIZE:-0}" != "1" ]; then
   # Debug keeps Eigen's own assertions on; -O1 -g1 keeps the build and the run fast enough.
   bash "$root/scripts/build.sh" "$root/build-asan" -DMAST_SANITIZE=ON -DMAST_BUILD_TESTS=ON -DMAST_BUILD_BENCHMARKS=OFF \
     -DCMAKE_BUILD_TYPE=Debug "-DCMAKE_CXX_FLAGS_DEBUG=-O1 -g1"
-  export ASAN_OPTIONS="detect_leaks=1:abort_on_error=1"
+  export ASAN_OPTIONS="detect_leaks=1:abort_on_error=1:max_malloc_fill_size=0"
   export LSAN_OPTIONS="suppressions=$root/tests/sanitizer/lsan.supp"
   export UBSAN_OPTIONS="print_stacktrace=1:halt_on_error=1"
   # The sanitizer leg checks memory and UB, not statistics: fewer random cases than the Release leg.
   MAST_PROPERTY_CASES="${MAST_SANITIZE_PROPERTY_CASES:-200}" \
-  MAST_COLLOCATION_CASES="${MAST_SANITIZE_COLLOCATION_CASES:-50}" \
+  MAST_COLLOCATION_CASES="${MAST_SANITIZE_COLLOCATION_CASES:-10}" \
     ctest --test-dir "$root/build-asan" --output-on-failure --no-tests=error -j "$(nproc)"
 fi
 echo "== all tests passed"

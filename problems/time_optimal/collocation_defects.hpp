@@ -100,7 +100,10 @@ class CollocationDefects : public nlp::ConstraintBlock {
   }
 
   void jacobian(nlp::Blocks x, int k, Eigen::Ref<Eigen::VectorXd> values) const override {
-    using AD = Eigen::AutoDiffScalar<Eigen::VectorXd>;
+    // Derivative vectors with a compile-time maximum size live on the stack: no allocation per
+    // operation (three points of state and input, plus the duration).
+    using Derivatives = Eigen::Matrix<double, Eigen::Dynamic, 1, 0, 1 + 3 * (nx + nu), 1>;
+    using AD = Eigen::AutoDiffScalar<Derivatives>;
     const int rows_per = nx * grid_.stride(), pts = grid_.stride() + 1;
     const int local_size = pts * (nx + nu);
     Eigen::Index v = 0;
@@ -113,7 +116,7 @@ class CollocationDefects : public nlp::ConstraintBlock {
       const Eigen::VectorX<AD> d = interval_defects<Model, AD>(
           grid_, duration, grid_.fraction(i * grid_.stride()), local);
       for (int r = 0; r < rows_per; ++r) {
-        const Eigen::VectorXd& dd = d(r).derivatives();
+        const Derivatives& dd = d(r).derivatives();
         if (k == 0) {
           values(v++) = dd.size() ? dd(0) : 0.0;
           continue;
