@@ -4,6 +4,7 @@
 #include <cmath>
 #include <sstream>
 #include <stdexcept>
+#include <type_traits>
 
 namespace mast::nlp {
 
@@ -40,6 +41,17 @@ class Checker {
   Checker(const DerivativeCheckOptions& o, DerivativeReport& report) : o_(o), report_(report) {}
 
   double step(double xj) const { return o_.step * std::max(1.0, std::abs(xj)); }
+
+  /// Central difference along variable i of f, which maps a full point to a number or vector.
+  template <class F>
+  auto central_difference(const Eigen::VectorXd& x, int i, F&& f) const {
+    Eigen::VectorXd xp = x, xm = x;
+    const double h = step(x[i]);
+    xp[i] += h;
+    xm[i] -= h;
+    const auto fp = f(xp), fm = f(xm);
+    return std::remove_cv_t<decltype(fp)>((fp - fm) / (xp[i] - xm[i]));
+  }
 
   void compare(const std::string& function, bool is_cost, const std::string& block,
                const Eigen::MatrixXd& analytic, const Eigen::MatrixXd& declared,
@@ -108,17 +120,12 @@ DerivativeReport check_derivatives(const Problem& problem, Eigen::Ref<const Eige
         declared(pattern[e].row, pattern[e].col) = 1.0;
       }
       Eigen::MatrixXd numeric(con->rows(), cols);
-      Eigen::VectorXd gp(con->rows()), gm(con->rows());
-      for (int j = 0; j < cols; ++j) {
-        const int i = t.offsets[k] + j;
-        const double h = checker.step(x[i]);
-        Eigen::VectorXd xp = x, xm = x;
-        xp[i] += h;
-        xm[i] -= h;
-        con->evaluate(views(t, xp), gp);
-        con->evaluate(views(t, xm), gm);
-        numeric.col(j) = (gp - gm) / (xp[i] - xm[i]);
-      }
+      const auto g = [&](const Eigen::VectorXd& p) {
+        Eigen::VectorXd out(con->rows());
+        con->evaluate(views(t, p), out);
+        return out;
+      };
+      for (int j = 0; j < cols; ++j) numeric.col(j) = checker.central_difference(x, t.offsets[k] + j, g);
       checker.compare(con->name(), false, t.names[k], analytic, declared, numeric);
     }
   }
@@ -131,15 +138,8 @@ DerivativeReport check_derivatives(const Problem& problem, Eigen::Ref<const Eige
       Eigen::VectorXd grad(cols);
       term->gradient(at_x, static_cast<int>(k), grad);
       Eigen::MatrixXd numeric(1, cols);
-      for (int j = 0; j < cols; ++j) {
-        const int i = t.offsets[k] + j;
-        const double h = checker.step(x[i]);
-        Eigen::VectorXd xp = x, xm = x;
-        xp[i] += h;
-        xm[i] -= h;
-        numeric(0, j) =
-            (term->evaluate(views(t, xp)) - term->evaluate(views(t, xm))) / (xp[i] - xm[i]);
-      }
+      const auto f = [&](const Eigen::VectorXd& p) { return term->evaluate(views(t, p)); };
+      for (int j = 0; j < cols; ++j) numeric(0, j) = checker.central_difference(x, t.offsets[k] + j, f);
       checker.compare(term->name(), true, t.names[k], grad.transpose(),
                       Eigen::MatrixXd::Ones(1, cols), numeric);
     }
