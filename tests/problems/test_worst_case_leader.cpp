@@ -111,3 +111,27 @@ TEST(WorstCaseLeader, TreeSearchStaysWithinTheBracket) {
   std::printf("[ worst-case leader, trees ] %d trees, %d with certified critical link; largest "
               "relative gap T_bar - found elsewhere: %.3f\n", cases, exact, largest_gap);
 }
+
+// docs/min_max_consensus_tracking.md, "T_bar is not always attained": a chain 0 -> 1 -> 2 at
+// rest where agent 1 first moves the other way from agent 2. While agent 1 is on its bang arc
+// it plays -beta_1, which helps agent 2 (relative acceleration beta_2 + beta_1 instead of
+// beta_2 - beta_1), so no leader input can give link 2 its worst case T_2 = T_bar. The search
+// stays clearly below T_bar and above the certified lower bound T_1.
+TEST(WorstCaseLeader, DeepLinkWhoseParentStartsTheOtherWayIsNotForcedToTheBound) {
+  const mp::PursuitTree tree{0, {-1, 0, 1}, {0.5, 1.0, 2.0}};
+  const std::vector<mp::AxisState> states{{0, 0}, {1, 0}, {-2, 0}};  // z_1 = +1 m, z_2 = -3 m
+  const auto bound = mp::tree_time_bound(tree, states);
+  ASSERT_EQ(bound.critical_follower, 2);
+  EXPECT_NEAR(bound.upper_bound, 2 * std::sqrt(3.0), 1e-12);       // link 2, b = 1
+  EXPECT_NEAR(bound.certified_lower_bound, 2 * std::sqrt(2.0), 1e-12);  // link 1, b = 0.5
+  EXPECT_FALSE(bound.exact());
+  mp::WorstCaseLeaderSpec spec;
+  spec.global_evaluations = 4000;
+  spec.local_evaluations = 2000;
+  spec.random_starts = 6;
+  const auto found = mp::worst_case_leader(tree, states, spec);
+  std::printf("[ chain example ] T_bar = %.4f s, certified lower bound = %.4f s, worst found = %.4f s\n",
+              bound.upper_bound, bound.certified_lower_bound, found.worst_time);
+  EXPECT_LT(found.worst_time, bound.upper_bound * 0.99);
+  EXPECT_GE(found.worst_time, bound.certified_lower_bound * (1 - 1e-9));
+}
