@@ -17,9 +17,10 @@ std::vector<std::string> split(const std::string& line) {
 }
 
 std::string trim(const std::string& s) {
-  const auto b = s.find_first_not_of(" \t");
+  // '\r' too: a blank line of a CRLF file is blank, not a row with one empty field.
+  const auto b = s.find_first_not_of(" \t\r");
   if (b == std::string::npos) return {};
-  return s.substr(b, s.find_last_not_of(" \t") - b + 1);
+  return s.substr(b, s.find_last_not_of(" \t\r") - b + 1);
 }
 
 }  // namespace
@@ -33,6 +34,7 @@ void CsvTable::add_row(const std::vector<double>& row) {
                                 std::to_string(columns_.size()));
   }
   for (std::size_t c = 0; c < row.size(); ++c) data_[c].push_back(row[c]);
+  row_lines_.push_back(0);
 }
 
 const std::vector<double>& CsvTable::column(const std::string& name) const {
@@ -75,6 +77,7 @@ CsvTable CsvTable::parse(const std::string& text, const std::string& source) {
     if (!have_header) {
       for (auto& f : fields) f = trim(f);
       table = CsvTable(fields);
+      table.header_line_ = line_no;
       have_header = true;
       continue;
     }
@@ -95,6 +98,7 @@ CsvTable CsvTable::parse(const std::string& text, const std::string& source) {
       row.push_back(v);
     }
     table.add_row(row);
+    table.row_lines_.back() = line_no;
   }
   if (!have_header) throw std::invalid_argument(source + ": empty CSV, expected a header line");
   return table;
