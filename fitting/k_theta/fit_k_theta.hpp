@@ -1,0 +1,32 @@
+#pragma once
+// Fits k_theta (and the attitude lag, initial position, velocity and angle) to one axis of a
+// flight log with the NLP of problems/quadrotor/k_theta_identification.hpp, then reports the
+// estimate with Gauss-Newton standard errors: with J the exact residual Jacobian at the optimum
+// and s^2 = sum r^2 / (n - 5), Cov = s^2 (J^T J)^{-1}. They assume independent, equal-variance
+// position errors; correlated errors (e.g. GPS drift) make them optimistic.
+#include <Eigen/Core>
+#include <string>
+
+#include "problems/quadrotor/k_theta_identification.hpp"
+#include "solvers/nlp/result.hpp"
+#include "solvers/nlp/solver.hpp"
+
+namespace mast::fitting {
+
+struct KThetaEstimate {
+  double k_theta = 0, k_theta_stderr = 0;  // m/s^2 per rad
+  double lag = 0, lag_stderr = 0;          // s
+  double rmse = 0;                         // m, root-mean-square position residual
+  int rows = 0;
+  Eigen::VectorXd parameters, stderrs;     // all five, in KThetaParameter order
+  Eigen::MatrixXd correlation;             // 5 x 5
+  nlp::Result solve;
+  bool success() const { return solve.success(); }
+};
+
+/// Throws std::invalid_argument for bad data (see problems::validate); a failed solve is
+/// reported in .solve (status and message), with the standard errors left at 0.
+KThetaEstimate fit_k_theta(const problems::KThetaAxisData& data, const std::string& solver = "ipopt",
+                           const nlp::SolverOptions& options = {});
+
+}  // namespace mast::fitting
