@@ -2,6 +2,7 @@
 #include <CLI/CLI.hpp>
 #include <iostream>
 
+#include "experiments/cli/fit_command.hpp"
 #include "experiments/cli/mintime_command.hpp"
 #include "experiments/config/config_error.hpp"
 #include "experiments/results/provenance.hpp"
@@ -32,6 +33,9 @@ int main(int argc, char** argv) {
 
   ex::MintimeArgs mintime_args;
   auto* mintime = ex::add_mintime_command(app, mintime_args);
+
+  ex::FitArgs fit_args;
+  auto* fit_ktheta = ex::add_fit_command(app, fit_args);
 
   try {
     app.parse(argc, argv);
@@ -68,6 +72,7 @@ int main(int argc, char** argv) {
       return 0;
     }
     if (*mintime) return ex::run_mintime_command(mintime_args);
+    if (*fit_ktheta) return ex::run_fit_command(fit_args);
     std::cout << app.help();
     return 0;
   } catch (const ex::InputError& e) {
