@@ -1,10 +1,18 @@
+#include "experiments/consensus_tracking/consensus_kinds.hpp"
+#include "experiments/quadrotor/approximation_experiment.hpp"
+#include "experiments/quadrotor/k_theta_identification_experiment.hpp"
+#include "experiments/quadrotor/k_theta_tuning_experiment.hpp"
+#include "experiments/quadrotor/sampling_limit_experiment.hpp"
 #include "experiments/runner/experiment.hpp"
 #include "experiments/time_optimal/grid_experiment.hpp"
 
 namespace mast::experiments {
 
 const std::vector<ExperimentKind>& experiment_kinds() {
-  static const std::vector<ExperimentKind> kinds = {time_optimal_grid_kind()};
+  static const std::vector<ExperimentKind> kinds = {time_optimal_grid_kind(),
+      consensus_pair_kind(), consensus_formation_kind(), consensus_sampling_kind(), quadrotor_approximation_kind(),
+      k_theta_identification_kind(), k_theta_tuning_kind(),
+      quadrotor_sampling_limit_kind()};
   return kinds;
 }
 

@@ -1,0 +1,200 @@
+// The chapter 5 consensus tracking configs (experiments/consensus_tracking/), run through the
+// `mast` binary as a user would: outputs exist and the key numbers are sane.
+#include <gtest/gtest.h>
+
+#include <array>
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <nlohmann/json.hpp>
+#include <sstream>
+#include <string>
+#include <sys/wait.h>
+#include <unistd.h>
+
+namespace fs = std::filesystem;
+
+namespace {
+
+struct Output {
+  int code = -1;
+  std::string out;
+};
+
+Output mast(const std::string& args) {
+  const std::string cmd = std::string(MAST_BINARY) + " " + args + " 2>&1";
+  Output r;
+  FILE* pipe = ::popen(cmd.c_str(), "r");
+  std::array<char, 4096> buf{};
+  while (std::fgets(buf.data(), buf.size(), pipe)) r.out += buf.data();
+  const int status = ::pclose(pipe);
+  r.code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+  return r;
+}
+
+std::string slurp(const fs::path& p) {
+  std::ifstream in(p);
+  std::stringstream s;
+  s << in.rdbuf();
+  return s.str();
+}
+
+fs::path config(const std::string& name) {
+  return fs::path(MAST_SOURCE_DIR) / "experiments" / "consensus_tracking" / (name + ".toml");
+}
+
+// Runs a shipped config into a fresh temporary folder and returns its summary.json.
+class ConsensusRun : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    dir_ = fs::temp_directory_path() /
+           ("mast_consensus_" + std::string(::testing::UnitTest::GetInstance()->current_test_info()->name()) +
+            "_" + std::to_string(::getpid()));
+    fs::remove_all(dir_);
+    fs::create_directories(dir_);
+  }
+  void TearDown() override { fs::remove_all(dir_); }
+
+  nlohmann::json run(const std::string& name) {
+    out_ = dir_ / name;
+    const auto r = mast("run " + config(name).string() + " --out " + out_.string());
+    EXPECT_EQ(r.code, 0) << r.out;
+    return nlohmann::json::parse(slurp(out_ / "summary.json"));
+  }
+
+  void expect_files(std::initializer_list<const char*> files) const {
+    for (const char* f : files) EXPECT_TRUE(fs::exists(out_ / f)) << f;
+  }
+
+  fs::path dir_, out_;
+};
+
+}  // namespace
+
+TEST_F(ConsensusRun, Experiment1PhasePlane) {
+  const auto s = run("leader_follower_phase_plane");
+  expect_files({"summary.json", "trajectories.csv", "switching_curve.csv", "points.csv", "pair.md",
+                "phase_plane.png", "time_series.png", "leader_follower_phase_plane.toml"});
+  ASSERT_TRUE(s["status"]["success"].get<bool>());
+  const auto& o = s["outputs"];
+  EXPECT_NEAR(o["initial_error_m"].get<double>(), 2.3, 1e-12);
+  for (const char* run : {"ideal", "sampled"}) {
+    const auto& r = o[run];
+    ASSERT_FALSE(r["handoff_time_s"].is_null()) << run;
+    const double handoff = r["handoff_time_s"].get<double>();
+    const double consensus = r["consensus_time_s"].get<double>();
+    // The hand-off comes before the worst-case capture time of the min-max law and the
+    // consensus after the hand-off.
+    EXPECT_LT(handoff, o["worst_case_capture_time_s"].get<double>()) << run;
+    EXPECT_GT(consensus, handoff) << run;
+    EXPECT_LT(r["overshoot_m"].get<double>(), 0.05) << run;
+    // The switch B lies on S^{0,-}: e = e'^2 / (2b) within one sample's travel.
+    const double e = r["switch_point"]["e_m"].get<double>(), v = r["switch_point"]["e_rate_mps"].get<double>();
+    EXPECT_LT(v, 0) << run;
+    EXPECT_NEAR(e, v * v / (2 * o["relative_accel_bound_mps2"].get<double>()), 0.03) << run;
+  }
+  // Sampling at 10 ms moves the switch and the hand-off by about one sample at most.
+  EXPECT_NEAR(o["ideal"]["handoff_time_s"].get<double>(), o["sampled"]["handoff_time_s"].get<double>(), 0.02);
+  EXPECT_NE(slurp(out_ / "pair.md").find("| consensus time (s) |"), std::string::npos);
+}
+
+TEST_F(ConsensusRun, Experiment2FormationCases) {
+  const auto s = run("multi_agent_tracking");
+  expect_files({"summary.json", "agents.csv", "trajectories.csv", "formation.md", "cases.json",
+                "case1_table5_1.png", "case1_table5_2.png", "case2_table5_3.png",
+                "case3_moving_leader.png"});
+  ASSERT_TRUE(s["status"]["success"].get<bool>());
+  const auto& cases = s["outputs"]["cases"];
+  ASSERT_EQ(cases.size(), 4u);
+  for (const auto& c : cases) {
+    EXPECT_TRUE(c["all_handed_off"].get<bool>()) << c["name"];
+    EXPECT_TRUE(c["all_consensus"].get<bool>()) << c["name"];
+    for (const auto& e : c["existence_5_8"]) EXPECT_TRUE(e["holds"].get<bool>()) << e["message"];
+    for (const auto& a : c["agents"]) {
+      if (a["agent"].get<int>() == 0) continue;
+      for (int ax = 0; ax < 2; ++ax) {
+        EXPECT_LT(a["max_separation_m"][ax].get<double>(), 4.0) << c["name"];
+        EXPECT_LT(a["consensus_time_s"][ax].get<double>(), 10.0) << c["name"];
+      }
+    }
+  }
+  // Stationary leader, Table 5.1: the followers end at the leader's position plus their offsets,
+  // and cover about the thesis's distances (within 0.1 m: they start at the thesis's points).
+  const auto& c1 = cases[0];
+  EXPECT_EQ(c1["name"].get<std::string>(), "case1_table5_1");
+  const double thesis_distance_y[] = {0, 2.93, 2.96, 2.32};
+  for (int i = 1; i < 4; ++i)
+    EXPECT_NEAR(c1["agents"][i]["distance_m"][1].get<double>(), thesis_distance_y[i], 0.1) << i;
+  EXPECT_NEAR(c1["agents"][1]["final_m"][0].get<double>(), 0.01 - 0.70, 0.1);
+  EXPECT_NEAR(c1["agents"][3]["final_m"][1].get<double>(), -2.01 + 0.70, 0.1);
+  // Graph 2 puts a_1 and a_2 at depth 2: their overshoot exceeds the depth-1 agents' (the
+  // thesis's observation comparing Figs. 5.6 and 5.8).
+  const auto& by_depth = cases[2]["max_formation_overshoot_by_depth_m"];
+  ASSERT_EQ(by_depth.size(), 2u);
+  EXPECT_GT(by_depth[1].get<double>(), 3 * by_depth[0].get<double>());
+  EXPECT_EQ(cases[0]["max_formation_overshoot_by_depth_m"].size(), 1u);
+  // The moving leader (case 3) travels 1.65 m in y; the followers track it.
+  EXPECT_NEAR(cases[3]["agents"][0]["distance_m"][1].get<double>(), 1.65, 1e-9);
+}
+
+TEST_F(ConsensusRun, Experiment3SamplingSweep) {
+  const auto s = run("sampling_time_study");
+  expect_files({"summary.json", "sweep.csv", "trajectories.csv", "sweep.md", "phase_planes.png",
+                "sweep.png"});
+  ASSERT_TRUE(s["status"]["success"].get<bool>());
+  const auto& o = s["outputs"];
+  EXPECT_TRUE(o["thesis_rates_track"].get<bool>());
+  EXPECT_TRUE(o["rms_grows_with_sample_period"].get<bool>());
+  // Tracking fails somewhere beyond the thesis's 20 ms, and the sweep finds it.
+  ASSERT_FALSE(o["first_failing_rate_hz"].is_null());
+  EXPECT_LT(o["first_failing_rate_hz"].get<double>(), 50.0);
+  const auto& runs = o["runs"];
+  EXPECT_EQ(runs[0]["rms_combined"].get<double>(), 0.0);  // the reference against itself
+  // Table 5.4's finding: over 5-20 ms the consensus time barely changes.
+  double lo = 1e9, hi = 0;
+  for (const auto& r : runs)
+    if (r["sample_period_s"].get<double>() <= 0.0201) {
+      lo = std::min(lo, r["consensus_time_s"].get<double>());
+      hi = std::max(hi, r["consensus_time_s"].get<double>());
+    }
+  EXPECT_LT(hi - lo, 0.1);
+  // 5 vs 20 ms deviates more than 5 vs 10 ms, as in the text of 5.6.5.
+  double rms10 = -1, rms20 = -1;
+  for (const auto& r : runs) {
+    if (std::abs(r["rate_hz"].get<double>() - 100) < 1e-9) rms10 = r["rms_combined"].get<double>();
+    if (std::abs(r["rate_hz"].get<double>() - 50) < 1e-9) rms20 = r["rms_combined"].get<double>();
+  }
+  EXPECT_GT(rms10, 0);
+  EXPECT_GT(rms20, rms10);
+}
+
+TEST_F(ConsensusRun, BadConfigsNameTheKey) {
+  // A follower slower than its parent breaks (5.5).
+  std::string text = slurp(config("leader_follower_phase_plane"));
+  const auto at = text.find("pitch_limit_deg = 7.0");
+  ASSERT_NE(at, std::string::npos);
+  text.replace(at, 21, "pitch_limit_deg = 0.5");
+  std::ofstream(dir_ / "slow.toml") << text;
+  auto r = mast("validate " + (dir_ / "slow.toml").string());
+  EXPECT_EQ(r.code, 2) << r.out;
+  EXPECT_NE(r.out.find("follower.pitch_limit_deg"), std::string::npos) << r.out;
+  // A leader input beyond beta_0.
+  text = slurp(config("multi_agent_tracking"));
+  const std::string fast = "accel_mps2 = [-0.1375";
+  const auto u = text.find(fast);
+  ASSERT_NE(u, std::string::npos);
+  text.replace(u, fast.size(), "accel_mps2 = [-0.5");
+  std::ofstream(dir_ / "fast_leader.toml") << text;
+  r = mast("validate " + (dir_ / "fast_leader.toml").string());
+  EXPECT_EQ(r.code, 2) << r.out;
+  EXPECT_NE(r.out.find("accel_mps2"), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("fast_leader.toml:"), std::string::npos) << r.out;
+  // The sweep sets the sampling period itself.
+  text = slurp(config("sampling_time_study"));
+  text.replace(text.find("duration_s = 10.0"), 17, "duration_s = 10.0\nsample_period_s = 0.01");
+  std::ofstream(dir_ / "sweep.toml") << text;
+  r = mast("validate " + (dir_ / "sweep.toml").string());
+  EXPECT_EQ(r.code, 2) << r.out;
+  EXPECT_NE(r.out.find("loop.sample_period_s"), std::string::npos) << r.out;
+}
