@@ -48,7 +48,8 @@ TEST(KThetaFit, RecoversTheModelExactlyWithoutNoise) {
 // 50 seeded motion-capture logs of the identification model with a known gain: the estimate is
 // within 2 % and its 2-sigma interval covers the truth in at least 90 % of the runs.
 TEST(KThetaFit, MotionCaptureIntervalsCoverTheTruth) {
-  const int runs = 50;
+  // 50 by default (the acceptance count); the sanitizer leg sets fewer.
+  const int runs = mast::testing::property_cases("MAST_K_THETA_SEEDS", 50);
   int covered = 0;
   double worst_rel = 0, mean_stderr = 0;
   for (int seed = 1; seed <= runs; ++seed) {
@@ -67,7 +68,7 @@ TEST(KThetaFit, MotionCaptureIntervalsCoverTheTruth) {
   }
   std::printf("[ k_theta, motion capture ] %d/%d intervals cover; worst relative error %.2e; "
               "mean stderr %.2e m/s^2/rad\n", covered, runs, worst_rel, mean_stderr);
-  EXPECT_GE(covered, 45);
+  EXPECT_GE(covered, (9 * runs) / 10);
 }
 
 // Logs of the full quadrotor model: the lagged double integrator is not the truth (thrust and
