@@ -53,7 +53,7 @@ SimulatedLog simulate_flight_log(const SimulatedLogSpec& spec) {
     std::array<double, 2> held{0, 0};
     long calls = 0;
     const auto run = dynamics::simulate_quadrotor(
-        model, dynamics::InnerLoopGains{}, dynamics::hover_state(0, 0, 1),
+        model, spec.inner_loops, dynamics::hover_state(0, 0, 1),
         [&](double time, const dynamics::QuadrotorState& x) {
           if (calls++ % 2 == 0) {  // a 100 Hz outer loop
             const auto w = target_at(time);

@@ -12,6 +12,7 @@
 #include <cstdint>
 #include <string>
 
+#include "dynamics/quadrotor/quadrotor_controllers.hpp"
 #include "problems/quadrotor/k_theta_identification.hpp"
 
 namespace mast::fitting {
@@ -31,6 +32,7 @@ struct SimulatedLogSpec {
   double true_k_theta = 9.81;  // m/s^2 per rad
   double true_lag_s = 0.03;
   std::uint64_t seed = 1;
+  dynamics::InnerLoopGains inner_loops{};  // quadrotor source: the onboard loops
 };
 
 struct SimulatedLog {
