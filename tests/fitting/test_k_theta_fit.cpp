@@ -3,6 +3,7 @@
 // intervals from GPS-grade logs, and the estimate from logs of the full quadrotor model.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 
@@ -77,8 +78,10 @@ TEST(KThetaFit, MotionCaptureIntervalsCoverTheTruth) {
 // the Gauss-Newton interval, which assumes a true model, is too narrow. Measured and pinned here
 // rather than hidden (docs/k_theta_identification.md).
 TEST(KThetaFit, QuadrotorLogsGiveGainsNearGWithVisibleModelError) {
+  // Full quadrotor flights per vehicle: 3 by default, fewer in the sanitizer leg.
+  const int flights = mast::testing::property_cases("MAST_K_THETA_FLIGHTS", 3);
   for (const char* vehicle : {"crazyflie_2_0", "outdoor_quadrotor"}) {
-    for (std::uint64_t seed = 1; seed <= 3; ++seed) {
+    for (std::uint64_t seed = 1; seed <= static_cast<std::uint64_t>(flights); ++seed) {
       mf::SimulatedLogSpec spec;
       spec.vehicle = vehicle;
       spec.seed = seed;
@@ -99,7 +102,8 @@ TEST(KThetaFit, QuadrotorLogsGiveGainsNearGWithVisibleModelError) {
 // larger than 3 sigma in some fits: printed, not hidden.
 TEST(KThetaFit, GpsLogsReportWiderIntervals) {
   int consistent = 0, fits = 0;
-  for (std::uint64_t seed = 1; seed <= 2; ++seed) {
+  const int flights = std::min(2, mast::testing::property_cases("MAST_K_THETA_FLIGHTS", 3));
+  for (std::uint64_t seed = 1; seed <= static_cast<std::uint64_t>(flights); ++seed) {
     mf::SimulatedLogSpec gps;
     gps.vehicle = "outdoor_quadrotor";
     gps.sensing = mf::Sensing::gps;
