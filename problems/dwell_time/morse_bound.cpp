@@ -68,14 +68,19 @@ MorseBound morse_bound(const Eigen::MatrixXd& a, const std::string& name) {
   const double log_kappa = std::log(std::min(sv(0) / std::max(sv(sv.size() - 1), 1e-300), 1e12));
   const double omega = eig.eigenvalues().imag().cwiseAbs().maxCoeff();
   const double step = std::min(scale, omega > 0 ? 2 * M_PI / omega : scale) / 40;
+  // exp(A k step) by repeated multiplication with exp(A step): one product per grid point.
+  const Eigen::MatrixXd step_exp = (a * step).exp();
   const auto alpha_of = [&](double chi, double* t_peak) {
     const auto g = [&](double t) { return log_norm_exp(a, t) + chi * t; };
     // Beyond t_end: ln kappa + (a + chi) t < 0 <= best, since a + chi < 0.
-    const double t_end = std::min((log_kappa + 1) / -(abscissa + chi), 2e5 * step);
+    const double t_end = std::min((log_kappa + 1) / -(abscissa + chi), 2e4 * step);
     const long steps = std::max<long>(2, static_cast<long>(std::ceil(t_end / step)));
-    double best = 0, best_t = 0, prev2 = -1e300, prev = g(0);
+    Eigen::MatrixXd e = Eigen::MatrixXd::Identity(a.rows(), a.cols());
+    double best = 0, best_t = 0, prev2 = -1e300, prev = 0;  // g(0) = 0
     for (long k = 1; k <= steps + 1; ++k) {
-      const double t = k * step, v = g(t);
+      e = step_exp * e;
+      const double t = k * step;
+      const double v = std::log(Eigen::JacobiSVD<Eigen::MatrixXd>(e).singularValues()(0)) + chi * t;
       if (prev > prev2 && prev >= v && k >= 2) {  // grid-local maximum at (k - 1) step
         double tm = (k - 1) * step;
         const double vm = golden_max(g, (k - 2) * step, t, 1e-12, &tm);

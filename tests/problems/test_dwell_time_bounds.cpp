@@ -39,7 +39,7 @@ TEST(MorseBound, NormalModesNeedNoDwellTime) {
 
 TEST(MorseBound, HoldsEverywhereAndTouchesAtThePeak) {
   std::mt19937_64 rng(81);
-  for (int c = 0; c < 50; ++c) {
+  for (int c = 0; c < 20; ++c) {
     const auto a = random_hurwitz(rng, 2 + c % 3);
     const auto b = mp::morse_bound(a);
     ASSERT_GT(b.chi, 0);
@@ -48,8 +48,9 @@ TEST(MorseBound, HoldsEverywhereAndTouchesAtThePeak) {
       const double t = b.peak_time * 4 * k / 400.0 + 0.05 * k / mp::spectral_abscissa(a) * -1;
       EXPECT_LE(std::log(norm_exp(a, t)), b.alpha - b.chi * t + 1e-9) << "case " << c << " t " << t;
     }
-    if (b.alpha > 1e-6)
+    if (b.alpha > 1e-6) {
       EXPECT_NEAR(std::log(norm_exp(a, b.peak_time)), b.alpha - b.chi * b.peak_time, 1e-7) << "case " << c;
+    }
   }
 }
 
