@@ -39,7 +39,8 @@ TEST(MorseBound, NormalModesNeedNoDwellTime) {
 
 TEST(MorseBound, HoldsEverywhereAndTouchesAtThePeak) {
   std::mt19937_64 rng(81);
-  for (int c = 0; c < 20; ++c) {
+  const int modes = mast::testing::property_cases("MAST_DWELL_MODES", 20);
+  for (int c = 0; c < modes; ++c) {
     const auto a = random_hurwitz(rng, 2 + c % 3);
     const auto b = mp::morse_bound(a);
     ASSERT_GT(b.chi, 0);
