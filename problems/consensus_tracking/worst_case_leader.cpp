@@ -6,6 +6,7 @@
 #include <stdexcept>
 
 #include "problems/consensus_tracking/exact_tree_simulation.hpp"
+#include "solvers/nlp/function_cost.hpp"
 #include "solvers/nlp/problem.hpp"
 #include "solvers/nlp/solver.hpp"
 
@@ -40,30 +41,6 @@ struct Search {
     }
     return t;
   }
-};
-
-// Minimised: minus the capture time. Only derivative-free methods are used, but a CostTerm
-// must offer a gradient: central differences, correct wherever the time is differentiable.
-class NegativeCaptureTime : public nlp::CostTerm {
- public:
-  explicit NegativeCaptureTime(std::shared_ptr<Search> search)
-      : nlp::CostTerm("negative_capture_time", {"leader_input"}), search_(std::move(search)) {}
-  double evaluate(nlp::Blocks x) const override { return -search_->time_of(x[0]); }
-  void gradient(nlp::Blocks x, int, Eigen::Ref<Eigen::VectorXd> grad) const override {
-    Eigen::VectorXd u = x[0];
-    for (int j = 0; j < u.size(); ++j) {
-      const double h = 1e-7, keep = u(j);
-      u(j) = keep + h;
-      const double up = -search_->time_of(u);
-      u(j) = keep - h;
-      const double down = -search_->time_of(u);
-      u(j) = keep;
-      grad(j) = (up - down) / (2 * h);
-    }
-  }
-
- private:
-  std::shared_ptr<Search> search_;
 };
 
 // Alternating +-beta0 segments of the given lengths, then the next sign for ever.
@@ -150,7 +127,10 @@ WorstCaseLeaderResult worst_case_leader(const PursuitTree& tree,
                          const Eigen::VectorXd& start) {
     nlp::Problem problem;
     problem.add_variables({"leader_input", lower, upper, start});
-    problem.add_cost(std::make_shared<NegativeCaptureTime>(search));
+    // Minimised: minus the capture time (derivative-free methods only).
+    problem.add_cost(std::make_shared<nlp::FunctionCost>(
+        "negative_capture_time", "leader_input",
+        [search](const Eigen::VectorXd& u) { return -search->time_of(u); }));
     result.solves.push_back(nlp::make_solver(method, options)->solve(problem));
   };
   for (int doubling = 0; doubling <= spec.max_horizon_doublings; ++doubling) {

@@ -8,6 +8,7 @@
 #include <unsupported/Eigen/MatrixFunctions>
 
 #include "problems/dwell_time/morse_bound.hpp"
+#include "solvers/nlp/function_cost.hpp"
 #include "solvers/nlp/problem.hpp"
 #include "solvers/nlp/solver.hpp"
 
@@ -57,27 +58,6 @@ struct Search {
   }
 };
 
-class NegativeLogRadius : public nlp::CostTerm {
- public:
-  explicit NegativeLogRadius(std::shared_ptr<Search> s) : nlp::CostTerm("negative_log_radius", {"extra"}), s_(std::move(s)) {}
-  double evaluate(nlp::Blocks x) const override { return -s_->log_rho(x[0]); }
-  void gradient(nlp::Blocks x, int, Eigen::Ref<Eigen::VectorXd> g) const override {
-    Eigen::VectorXd e = x[0];  // central differences; only derivative-free methods are used
-    for (Eigen::Index j = 0; j < e.size(); ++j) {
-      const double h = 1e-7 * std::max(1.0, std::abs(e(j))), keep = e(j);
-      e(j) = keep + h;
-      const double up = -s_->log_rho(e);
-      e(j) = keep - h;
-      const double down = -s_->log_rho(e);
-      e(j) = keep;
-      g(j) = (up - down) / (2 * h);
-    }
-  }
-
- private:
-  std::shared_ptr<Search> s_;
-};
-
 }  // namespace
 
 double monodromy_spectral_radius(const std::vector<Eigen::MatrixXd>& family,
@@ -119,7 +99,9 @@ SwitchingLowerBound switching_lower_bound(const std::vector<Eigen::MatrixXd>& fa
         const auto solve = [&](const std::string& method, int evals, const Eigen::VectorXd& start) {
           nlp::Problem p;
           p.add_variables({"extra", lo, hi, start});
-          p.add_cost(std::make_shared<NegativeLogRadius>(search));
+          p.add_cost(std::make_shared<nlp::FunctionCost>(
+              "negative_log_radius", "extra",
+              [search](const Eigen::VectorXd& e) { return -search->log_rho(e); }));
           nlp::SolverOptions opts;
           opts.max_evaluations = evals;
           opts.seed = o.seed;
