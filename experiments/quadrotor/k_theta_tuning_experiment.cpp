@@ -4,11 +4,9 @@
 #include <numbers>
 #include <sstream>
 
-#include "dynamics/quadrotor/quadrotor_simulation.hpp"
 #include "fitting/k_theta/fit_k_theta.hpp"
 #include "fitting/k_theta/simulated_flight_log.hpp"
 #include "problems/quadrotor/k_theta_tuning.hpp"
-#include "problems/quadrotor/time_optimal_outer_loop.hpp"
 
 namespace mast::experiments {
 namespace {
@@ -24,20 +22,6 @@ struct Setup {
   std::vector<double> error_sweep;                    // relative errors for the wrong-gain study
   std::uint64_t log_seed = 1;
 };
-
-// Overshoot past the target from (-d, 0) towards the origin along x, in m.
-double overshoot(const dynamics::QuadrotorParameters& p, double beta, double k, double d) {
-  problems::TimeOptimalOuterLoopSettings s;
-  s.angle_limit = beta;
-  s.k_theta_law = {k, k};
-  problems::TimeOptimalOuterLoop loop(s);
-  const auto run = dynamics::simulate_quadrotor(
-      dynamics::QuadrotorModel(p), dynamics::InnerLoopGains{}, dynamics::hover_state(-d, 0, 1),
-      [&](double t, const dynamics::QuadrotorState& x) { return loop(t, x); }, 12.0);
-  double most = 0;
-  for (const auto& x : run.x) most = std::max(most, x(0));
-  return most;
-}
 
 class TuningExperiment : public Experiment {
  public:
@@ -104,8 +88,7 @@ class TuningExperiment : public Experiment {
       spec.angle_limit = s_.angle_limit;
       const double k = (1 + err) * k_ref;
       const auto f = problems::fly_time_optimal(spec, {k, k}, -2 * s_.spacing, 0);
-      wrong.add_row({err, k, double(f.switches[0]), overshoot(p, s_.angle_limit, k, 2 * s_.spacing),
-                     f.reached ? 1.0 : 0.0});
+      wrong.add_row({err, k, double(f.switches[0]), f.overshoot[0], f.reached ? 1.0 : 0.0});
     }
     ExperimentResult result;
     result.tables = {{"tuning_history.csv", history}, {"verification.csv", verification},

@@ -1,5 +1,6 @@
 #include "problems/quadrotor/k_theta_tuning.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <stdexcept>
 
@@ -47,6 +48,8 @@ FlightOutcome fly_time_optimal(const KThetaTuningSpec& spec, const std::array<do
       [&](double t, const dynamics::QuadrotorState& x) {
         const auto c = loop(t, x);
         const double cmd[2] = {c.pitch, c.roll};
+        for (int a = 0; a < 2; ++a)
+          if (start[a] != 0) out.overshoot[a] = std::max(out.overshoot[a], start[a] > 0 ? -x(a) : x(a));
         for (int a = 0; a < 2; ++a) {
           if (loop.axis_handoff_time(a) >= 0) continue;
           const int sign = (cmd[a] > 0) - (cmd[a] < 0);

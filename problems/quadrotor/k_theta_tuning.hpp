@@ -62,11 +62,13 @@ struct KThetaTuningResult {
 /// initial gain, spacing or tolerance.
 KThetaTuningResult tune_k_theta(const KThetaTuningSpec& spec);
 
-/// One flight from (x0, y0) with the law gains k (x, y): switches per axis, the verdict on the
-/// given axis, and whether it handed off at the target.
+/// One flight from (x0, y0) with the law gains k (x, y): switches and the verdict per axis, the
+/// overshoot per axis (m: the largest excursion past the target, away from the start; 0 for an
+/// axis that starts at the target), and whether it handed off at the target.
 struct FlightOutcome {
   std::array<int, 2> switches{};
   std::array<SwitchVerdict, 2> verdict{};
+  std::array<double, 2> overshoot{};
   bool reached = false;
 };
 FlightOutcome fly_time_optimal(const KThetaTuningSpec& spec, const std::array<double, 2>& k,
