@@ -11,23 +11,13 @@
 
 #include "dynamics/graphs/communication_graph.hpp"
 #include "tests/support/property_cases.hpp"
+#include "tests/support/error_of.hpp"
 
 namespace md = mast::dynamics;
 
 namespace {
 
-// Runs f, expects std::invalid_argument, and returns its message.
-template <class F>
-std::string error_of(F&& f) {
-  try {
-    f();
-  } catch (const std::invalid_argument& e) {
-    return e.what();
-  } catch (...) {
-    return "<other exception>";
-  }
-  return "<no exception>";
-}
+using mast::testing::error_of;
 
 void expect_contains(const std::string& msg, const std::vector<std::string>& parts) {
   for (const auto& p : parts) EXPECT_NE(msg.find(p), std::string::npos) << "'" << p << "' not in: " << msg;

@@ -18,6 +18,7 @@
 #include "dynamics/frames/geodetic.hpp"
 #include "dynamics/frames/vehicle_frame.hpp"
 #include "tests/support/property_cases.hpp"
+#include "tests/support/error_of.hpp"
 
 namespace md = mast::dynamics;
 
@@ -27,17 +28,7 @@ constexpr double kPi = std::numbers::pi;
 constexpr double kA = 6378137.00;  // thesis 4.2.4
 constexpr double kB = 6356752.31;
 
-template <class F>
-std::string error_of(F&& f) {
-  try {
-    f();
-  } catch (const std::invalid_argument& e) {
-    return e.what();
-  } catch (...) {
-    return "<other exception>";
-  }
-  return "<no exception>";
-}
+using mast::testing::error_of;
 
 bool contains(const std::string& s, const std::string& part) {
   return s.find(part) != std::string::npos;

@@ -2,7 +2,6 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
-#include <array>
 #include <chrono>
 #include <csignal>
 #include <cstdio>
@@ -15,26 +14,15 @@
 #include <thread>
 #include <unistd.h>
 
+#include "tests/support/run_mast.hpp"
+
 extern char** environ;
 namespace fs = std::filesystem;
 
 namespace {
 
-struct Output {
-  int code = -1;
-  std::string out;  // stdout and stderr together
-};
+using mast::testing::run_mast;
 
-Output mast(const std::string& args) {
-  const std::string cmd = std::string(MAST_BINARY) + " " + args + " 2>&1";
-  Output r;
-  FILE* pipe = ::popen(cmd.c_str(), "r");
-  std::array<char, 4096> buf{};
-  while (std::fgets(buf.data(), buf.size(), pipe)) r.out += buf.data();
-  const int status = ::pclose(pipe);
-  r.code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
-  return r;
-}
 
 fs::path temp_dir(const std::string& name) {
   fs::path d = fs::temp_directory_path() / ("mast_cli_" + name + "_" + std::to_string(::getpid()));
@@ -56,7 +44,7 @@ const std::string kGridConfig = std::string(MAST_SOURCE_DIR) + "/experiments/tim
 
 TEST(Cli, MintimeJsonForDrakesDoubleIntegrator) {
   for (const std::string method : {"closed-form", "collocation"}) {
-    const auto r = mast("mintime --from -1,0 --to 0,0 --umax 1 --json --method " + method);
+    const auto r = run_mast("mintime --from -1,0 --to 0,0 --umax 1 --json --method " + method);
     ASSERT_EQ(r.code, 0) << r.out;
     const auto j = nlohmann::json::parse(r.out);
     EXPECT_NEAR(j["duration"].get<double>(), 2.0, 1e-6) << method;
@@ -68,24 +56,24 @@ TEST(Cli, MintimeJsonForDrakesDoubleIntegrator) {
 
 TEST(Cli, BadArgumentsExitTwoNamingFlagAndValue) {
   for (const std::string v : {"0", "-1"}) {
-    const auto r = mast("mintime --from -1,0 --to 0,0 --umax " + v);
+    const auto r = run_mast("mintime --from -1,0 --to 0,0 --umax " + v);
     EXPECT_EQ(r.code, 2) << r.out;
     EXPECT_NE(r.out.find("--umax " + v), std::string::npos) << r.out;
     EXPECT_NE(r.out.find("> 0"), std::string::npos) << r.out;
   }
-  auto r = mast("mintime --from 1,x --to 0,0 --umax 1");
+  auto r = run_mast("mintime --from 1,x --to 0,0 --umax 1");
   EXPECT_EQ(r.code, 2);
   EXPECT_NE(r.out.find("--from 1,x"), std::string::npos) << r.out;
-  r = mast("mintime --from 1,0 --to 0,0 --umax 1 --method magic");
+  r = run_mast("mintime --from 1,0 --to 0,0 --umax 1 --method magic");
   EXPECT_EQ(r.code, 2) << r.out;
-  EXPECT_EQ(mast("frobnicate").code, 2);
+  EXPECT_EQ(run_mast("frobnicate").code, 2);
 }
 
 TEST(Cli, VersionAndList) {
-  auto r = mast("--version");
+  auto r = run_mast("--version");
   EXPECT_EQ(r.code, 0);
   EXPECT_EQ(r.out.rfind("mast ", 0), 0u) << r.out;
-  r = mast("list");
+  r = run_mast("list");
   EXPECT_EQ(r.code, 0);
   EXPECT_NE(r.out.find("experiments/time_optimal/tuning_grid.toml"), std::string::npos) << r.out;
   EXPECT_EQ(r.out.find("[invalid]"), std::string::npos) << r.out;  // every shipped config loads
@@ -99,23 +87,23 @@ TEST(Cli, ConfigWithUnknownKeyExitsTwoNamingLineAndColumn) {
   const int line = 1 + static_cast<int>(std::count(text.begin(), text.begin() + at, '\n'));
   std::ofstream(d / "bad.toml") << text;
   const std::string where = "bad.toml:" + std::to_string(line) + ":3: unknown key 'grid.colour'";
-  auto r = mast("validate " + (d / "bad.toml").string());
+  auto r = run_mast("validate " + (d / "bad.toml").string());
   EXPECT_EQ(r.code, 2) << r.out;
   EXPECT_NE(r.out.find(where), std::string::npos) << r.out;
-  r = mast("run " + (d / "bad.toml").string() + " --out " + (d / "out").string());
+  r = run_mast("run " + (d / "bad.toml").string() + " --out " + (d / "out").string());
   EXPECT_EQ(r.code, 2) << r.out;
   EXPECT_NE(r.out.find(where), std::string::npos) << r.out;
   EXPECT_FALSE(fs::exists(d / "out"));  // nothing is written for a bad config
 
   std::ofstream(d / "table.toml") << slurp(kGridConfig) << "\n[extra]\nx = 1\n";
-  r = mast("validate " + (d / "table.toml").string());
+  r = run_mast("validate " + (d / "table.toml").string());
   EXPECT_EQ(r.code, 2);
   EXPECT_NE(r.out.find("unknown table [extra]"), std::string::npos) << r.out;
 
   std::string typo = slurp(kGridConfig);
   typo.replace(typo.find("spacing_m"), 9, "spacing_mm");
   std::ofstream(d / "typo.toml") << typo;
-  r = mast("validate " + (d / "typo.toml").string());
+  r = run_mast("validate " + (d / "typo.toml").string());
   EXPECT_EQ(r.code, 2);
   EXPECT_NE(r.out.find("missing required key 'grid.spacing_m'"), std::string::npos) << r.out;
   fs::remove_all(d);
@@ -123,7 +111,7 @@ TEST(Cli, ConfigWithUnknownKeyExitsTwoNamingLineAndColumn) {
 
 TEST(Cli, RunWritesSummaryTablesAndFigures) {
   const fs::path d = temp_dir("run");
-  const auto r = mast("run " + kGridConfig + " --out " + (d / "grid").string());
+  const auto r = run_mast("run " + kGridConfig + " --out " + (d / "grid").string());
   ASSERT_EQ(r.code, 0) << r.out;
   for (const char* f : {"summary.json", "grid.csv", "trajectories.csv", "switching_curve.csv",
                         "grid.md", "trajectories.png", "phase_portrait.png", "tuning_grid.toml"}) {
@@ -142,7 +130,7 @@ TEST(Cli, RunWritesSummaryTablesAndFigures) {
 TEST(Cli, KilledRunLeavesNoPartialSummaryAndKeepsThePreviousOne) {
   const fs::path d = temp_dir("kill");
   const fs::path out = d / "grid";
-  ASSERT_EQ(mast("run " + kGridConfig + " --no-plot --out " + out.string()).code, 0);
+  ASSERT_EQ(run_mast("run " + kGridConfig + " --no-plot --out " + out.string()).code, 0);
   const std::string good = slurp(out / "summary.json");
 
   // A plotting step that hangs, so the kill lands while the run is still going.
@@ -194,7 +182,7 @@ TEST(Cli, MistunedGridRunsAndShowsExtraSwitches) {
   const fs::path d = temp_dir("mistuned");
   const std::string config =
       std::string(MAST_SOURCE_DIR) + "/experiments/time_optimal/tuning_grid_mistuned.toml";
-  const auto r = mast("run " + config + " --no-plot --out " + (d / "m").string());
+  const auto r = run_mast("run " + config + " --no-plot --out " + (d / "m").string());
   ASSERT_EQ(r.code, 0) << r.out;
   const auto s = nlohmann::json::parse(slurp(d / "m" / "summary.json"));
   int most = 0;
@@ -207,13 +195,13 @@ TEST(Cli, MistunedGridRunsAndShowsExtraSwitches) {
 }
 
 TEST(Cli, UnknownSolverAndMisspelledKeyAreBadInput) {
-  auto r = mast("mintime --from 0,0 --to 1,0 --umax 1 --method collocation --solver bogus");
+  auto r = run_mast("mintime --from 0,0 --to 1,0 --umax 1 --method collocation --solver bogus");
   EXPECT_EQ(r.code, 2) << r.out;
   const fs::path d = temp_dir("misspelled");
   std::string typo = slurp(kGridConfig);
   typo.replace(typo.find("pitch_limit_deg"), 15, "pitch_limt_deg");
   std::ofstream(d / "typo.toml") << typo;
-  r = mast("validate " + (d / "typo.toml").string());
+  r = run_mast("validate " + (d / "typo.toml").string());
   EXPECT_EQ(r.code, 2);
   EXPECT_NE(r.out.find("did you mean it at"), std::string::npos) << r.out;
   EXPECT_NE(r.out.find("'plant.pitch_limt_deg'"), std::string::npos) << r.out;

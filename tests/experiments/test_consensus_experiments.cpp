@@ -2,36 +2,22 @@
 // `mast` binary as a user would: outputs exist and the key numbers are sane.
 #include <gtest/gtest.h>
 
-#include <array>
 #include <cmath>
-#include <cstdio>
 #include <filesystem>
 #include <fstream>
 #include <nlohmann/json.hpp>
 #include <sstream>
 #include <string>
-#include <sys/wait.h>
 #include <unistd.h>
+
+#include "tests/support/run_mast.hpp"
 
 namespace fs = std::filesystem;
 
 namespace {
 
-struct Output {
-  int code = -1;
-  std::string out;
-};
+using mast::testing::run_mast;
 
-Output mast(const std::string& args) {
-  const std::string cmd = std::string(MAST_BINARY) + " " + args + " 2>&1";
-  Output r;
-  FILE* pipe = ::popen(cmd.c_str(), "r");
-  std::array<char, 4096> buf{};
-  while (std::fgets(buf.data(), buf.size(), pipe)) r.out += buf.data();
-  const int status = ::pclose(pipe);
-  r.code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
-  return r;
-}
 
 std::string slurp(const fs::path& p) {
   std::ifstream in(p);
@@ -58,7 +44,7 @@ class ConsensusRun : public ::testing::Test {
 
   nlohmann::json run(const std::string& name) {
     out_ = dir_ / name;
-    const auto r = mast("run " + config(name).string() + " --out " + out_.string());
+    const auto r = run_mast("run " + config(name).string() + " --out " + out_.string());
     EXPECT_EQ(r.code, 0) << r.out;
     return nlohmann::json::parse(slurp(out_ / "summary.json"));
   }
@@ -176,7 +162,7 @@ TEST_F(ConsensusRun, BadConfigsNameTheKey) {
   ASSERT_NE(at, std::string::npos);
   text.replace(at, 21, "pitch_limit_deg = 0.5");
   std::ofstream(dir_ / "slow.toml") << text;
-  auto r = mast("validate " + (dir_ / "slow.toml").string());
+  auto r = run_mast("validate " + (dir_ / "slow.toml").string());
   EXPECT_EQ(r.code, 2) << r.out;
   EXPECT_NE(r.out.find("follower.pitch_limit_deg"), std::string::npos) << r.out;
   // A leader input beyond beta_0.
@@ -186,7 +172,7 @@ TEST_F(ConsensusRun, BadConfigsNameTheKey) {
   ASSERT_NE(u, std::string::npos);
   text.replace(u, fast.size(), "accel_mps2 = [-0.5");
   std::ofstream(dir_ / "fast_leader.toml") << text;
-  r = mast("validate " + (dir_ / "fast_leader.toml").string());
+  r = run_mast("validate " + (dir_ / "fast_leader.toml").string());
   EXPECT_EQ(r.code, 2) << r.out;
   EXPECT_NE(r.out.find("accel_mps2"), std::string::npos) << r.out;
   EXPECT_NE(r.out.find("fast_leader.toml:"), std::string::npos) << r.out;
@@ -194,7 +180,7 @@ TEST_F(ConsensusRun, BadConfigsNameTheKey) {
   text = slurp(config("sampling_time_study"));
   text.replace(text.find("duration_s = 10.0"), 17, "duration_s = 10.0\nsample_period_s = 0.01");
   std::ofstream(dir_ / "sweep.toml") << text;
-  r = mast("validate " + (dir_ / "sweep.toml").string());
+  r = run_mast("validate " + (dir_ / "sweep.toml").string());
   EXPECT_EQ(r.code, 2) << r.out;
   EXPECT_NE(r.out.find("loop.sample_period_s"), std::string::npos) << r.out;
 }

@@ -2,39 +2,20 @@
 // the documented JSON keys; malformed logs exit 2 with the file and line.
 #include <gtest/gtest.h>
 
-#include <array>
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
 #include <nlohmann/json.hpp>
-#include <sys/wait.h>
 #include <unistd.h>
 
 #include "fitting/k_theta/simulated_flight_log.hpp"
+#include "tests/support/run_mast.hpp"
 
 namespace fs = std::filesystem;
 
 namespace {
 
-struct Output {
-  int code = -1;
-  std::string out, err;
-};
-
-Output run_mast(const std::string& args) {
-  const fs::path err = fs::temp_directory_path() / ("mast_fit_err_" + std::to_string(::getpid()));
-  const std::string cmd = std::string(MAST_BINARY) + " " + args + " 2>" + err.string();
-  Output r;
-  FILE* pipe = ::popen(cmd.c_str(), "r");
-  std::array<char, 4096> buf{};
-  while (std::fgets(buf.data(), buf.size(), pipe)) r.out += buf.data();
-  const int status = ::pclose(pipe);
-  r.code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
-  std::ifstream in(err);
-  r.err.assign(std::istreambuf_iterator<char>(in), {});
-  fs::remove(err);
-  return r;
-}
+using mast::testing::run_mast;
 
 fs::path write(const std::string& name, const std::string& text) {
   const fs::path p = fs::temp_directory_path() / ("mast_fit_" + name + "_" + std::to_string(::getpid()) + ".csv");
@@ -58,14 +39,14 @@ TEST(FitCli, KThetaFromASimulatedLog) {
     csv += line;
   }
   const fs::path file = write("good", csv);
-  const auto r = run_mast("fit ktheta --log " + file.string() + " --axis x --json");
+  const auto r = run_mast("fit ktheta --log " + file.string() + " --axis x --json", true);
   ASSERT_EQ(r.code, 0) << r.out << r.err;
   const auto j = nlohmann::json::parse(r.out);
   for (const char* key : {"k_theta", "stderr", "rmse", "lag_s", "status"}) EXPECT_TRUE(j.contains(key)) << key;
   EXPECT_NEAR(j["k_theta"].get<double>(), 7.88, 0.02 * 7.88);
   EXPECT_GT(j["stderr"].get<double>(), 0);
   EXPECT_NEAR(j["rmse"].get<double>(), 1e-3, 2e-4);  // the 1 mm motion-capture noise
-  const auto both = run_mast("fit ktheta --log " + file.string());
+  const auto both = run_mast("fit ktheta --log " + file.string(), true);
   ASSERT_EQ(both.code, 0) << both.err;
   EXPECT_NE(both.out.find("axis x: k_theta = "), std::string::npos) << both.out;
   EXPECT_NE(both.out.find("axis y: k_theta = "), std::string::npos) << both.out;
@@ -83,7 +64,7 @@ TEST(FitCli, MalformedLogsNameTheLine) {
   };
   for (const auto& c : cases) {
     const fs::path file = write("bad", c.text);
-    const auto r = run_mast("fit ktheta --log " + file.string());
+    const auto r = run_mast("fit ktheta --log " + file.string(), true);
     EXPECT_EQ(r.code, 2) << c.text << r.err;
     EXPECT_NE(r.err.find(file.filename().string()), std::string::npos) << r.err;
     EXPECT_NE(r.err.find(c.expect), std::string::npos) << r.err;

@@ -1,13 +1,12 @@
 // The shipped quadrotor configs (issue 3) run through `mast run` and say what the docs claim.
 #include <gtest/gtest.h>
 
-#include <array>
-#include <cstdio>
 #include <filesystem>
 #include <fstream>
 #include <nlohmann/json.hpp>
-#include <sys/wait.h>
 #include <unistd.h>
+
+#include "tests/support/run_mast.hpp"
 
 namespace fs = std::filesystem;
 
@@ -16,11 +15,9 @@ namespace {
 nlohmann::json run_config(const std::string& name, fs::path& out) {
   out = fs::temp_directory_path() / ("mast_quad_" + name + "_" + std::to_string(::getpid()));
   fs::remove_all(out);
-  const std::string cmd = std::string(MAST_BINARY) + " run " + MAST_SOURCE_DIR +
-                          "/experiments/quadrotor/" + name + ".toml --no-plot --out " + out.string() +
-                          " > /dev/null 2>&1";
-  const int status = std::system(cmd.c_str());
-  EXPECT_TRUE(WIFEXITED(status) && WEXITSTATUS(status) == 0) << cmd;
+  const auto r = mast::testing::run_mast("run " + std::string(MAST_SOURCE_DIR) + "/experiments/quadrotor/" +
+                                         name + ".toml --no-plot --out " + out.string());
+  EXPECT_EQ(r.code, 0) << r.out;
   std::ifstream in(out / "summary.json");
   return nlohmann::json::parse(in);
 }
@@ -48,10 +45,8 @@ TEST(QuadrotorExperiments, IdentificationSolvesEveryFitAndWritesALog) {
   EXPECT_LT(o["worst_relative_error"].get<double>(), 0.05);
   EXPECT_TRUE(fs::exists(out / "flight_log_seed1.csv"));
   // The written log is in the schema `mast fit ktheta` reads.
-  const std::string cmd = std::string(MAST_BINARY) + " fit ktheta --axis x --log " +
-                          (out / "flight_log_seed1.csv").string() + " > /dev/null 2>&1";
-  const int status = std::system(cmd.c_str());
-  EXPECT_TRUE(WIFEXITED(status) && WEXITSTATUS(status) == 0);
+  const auto fit = mast::testing::run_mast("fit ktheta --axis x --log " + (out / "flight_log_seed1.csv").string());
+  EXPECT_EQ(fit.code, 0) << fit.out;
   fs::remove_all(out);
 }
 

@@ -11,22 +11,13 @@
 
 #include "fitting/data/csv_table.hpp"
 #include "fitting/data/flight_log.hpp"
+#include "tests/support/error_of.hpp"
 
 namespace mf = mast::fitting;
 
 namespace {
 
-template <class F>
-std::string error_of(F&& f) {
-  try {
-    f();
-  } catch (const std::invalid_argument& e) {
-    return e.what();
-  } catch (...) {
-    return "<other exception>";
-  }
-  return "<no exception>";
-}
+using mast::testing::error_of;
 
 // Expects parse_flight_log(text) to fail with a message that contains every part.
 void expect_error(const std::string& text, std::initializer_list<std::string> parts) {

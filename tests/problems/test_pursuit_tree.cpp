@@ -12,6 +12,7 @@
 #include "problems/consensus_tracking/exact_tree_simulation.hpp"
 #include "problems/consensus_tracking/pursuit_tree.hpp"
 #include "solvers/closed_form/min_max_pursuit.hpp"
+#include "tests/support/error_of.hpp"
 #include "tests/support/property_cases.hpp"
 
 namespace mp = mast::problems;
@@ -20,14 +21,7 @@ using mast::dynamics::PiecewiseConstantInput;
 
 namespace {
 
-std::string thrown(const std::function<void()>& f) {
-  try {
-    f();
-  } catch (const std::invalid_argument& e) {
-    return e.what();
-  }
-  return "";
-}
+using mast::testing::error_of;
 
 mp::PursuitTree pair_tree(double beta_follower, double beta_leader) {
   return {0, {-1, 0}, {beta_leader, beta_follower}};
@@ -82,18 +76,18 @@ PiecewiseConstantInput random_bang_bang(std::mt19937_64& rng, double beta0, doub
 
 TEST(PursuitTreeValidation, NotRootedAtTheLeader) {
   mp::PursuitTree t{0, {1, 0, 0}, {0.2, 0.5, 0.6}};  // the leader has a parent
-  EXPECT_NE(thrown([&] { mp::validate_pursuit_tree(t); }).find("not rooted at the leader: leader agent 0 has parent agent 1"),
+  EXPECT_NE(error_of([&] { mp::validate_pursuit_tree(t); }).find("not rooted at the leader: leader agent 0 has parent agent 1"),
             std::string::npos);
   mp::PursuitTree cycle{0, {-1, 2, 1, 0}, {0.2, 0.5, 0.6, 0.7}};  // 1 <-> 2 never reach 0
-  const std::string m = thrown([&] { mp::validate_pursuit_tree(cycle); });
+  const std::string m = error_of([&] { mp::validate_pursuit_tree(cycle); });
   EXPECT_NE(m.find("1"), std::string::npos) << m;
   EXPECT_NE(m.find("2"), std::string::npos) << m;
-  EXPECT_FALSE(m.empty());
+  EXPECT_NE(m, "<no exception>");
 }
 
 TEST(PursuitTreeValidation, FollowerBoundNotAboveParent) {
   mp::PursuitTree t{0, {-1, 0, 1}, {0.2, 0.5, 0.5}};
-  const std::string m = thrown([&] { mp::validate_pursuit_tree(t); });
+  const std::string m = error_of([&] { mp::validate_pursuit_tree(t); });
   EXPECT_NE(m.find("follower agent 2"), std::string::npos) << m;
   EXPECT_NE(m.find("parent agent 1"), std::string::npos) << m;
   EXPECT_NE(m.find("beta_i > beta_p"), std::string::npos) << m;
@@ -102,7 +96,7 @@ TEST(PursuitTreeValidation, FollowerBoundNotAboveParent) {
 TEST(PursuitTreeValidation, ParentOutsideRange) {
   mp::PursuitTree t{0, {-1, 0, 1}, {0.2, 0.5, 0.7}};
   std::vector<mp::AxisState> s{{0, 0}, {2, 0}, {7.5, 0}};
-  const std::string m = thrown([&] { mp::validate_pursuit_tree(t, s, 5.0); });
+  const std::string m = error_of([&] { mp::validate_pursuit_tree(t, s, 5.0); });
   EXPECT_NE(m.find("parent agent 1 of agent 2 is outside communication range"), std::string::npos) << m;
   EXPECT_NE(m.find("5.5"), std::string::npos) << m;
   EXPECT_NO_THROW(mp::validate_pursuit_tree(t, s, 5.5));
@@ -111,7 +105,7 @@ TEST(PursuitTreeValidation, ParentOutsideRange) {
 TEST(PursuitTreeValidation, LeaderInputAboveItsBound) {
   const auto t = pair_tree(1.0, 0.3);
   std::vector<mp::AxisState> s{{0, 0}, {1, 0}};
-  const std::string m = thrown([&] { mp::simulate_tree_exact(t, s, PiecewiseConstantInput::constant(0.4)); });
+  const std::string m = error_of([&] { mp::simulate_tree_exact(t, s, PiecewiseConstantInput::constant(0.4)); });
   EXPECT_NE(m.find("leader input of agent 0"), std::string::npos) << m;
   EXPECT_NE(m.find("exceeds the bound"), std::string::npos) << m;
 }
