@@ -4,7 +4,6 @@
 #include <cmath>
 #include <limits>
 #include <stdexcept>
-#include <tuple>
 #include <utility>
 
 namespace mast::problems {
@@ -130,16 +129,18 @@ ExactTreeRun simulate_tree_exact(const PursuitTree& tree, const std::vector<Axis
   double x0 = states[tree.leader].position, v0 = states[tree.leader].velocity;
   std::size_t next_switch = 0, next_sample = 0;
   double t = 0;
-  auto record = [&](double time, double u0) {
+  // The states h seconds into the current segment (every acceleration is constant there).
+  auto record = [&](double time, double h, double u0) {
     TreeSample s;
     s.time = time;
     s.states.resize(tree.size());
     s.inputs.assign(tree.size(), 0.0);
-    s.states[tree.leader] = {x0, v0};
+    s.states[tree.leader] = {x0 + (v0 * h + 0.5 * u0 * h * h), v0 + u0 * h};
     s.inputs[tree.leader] = u0;
     for (const Link& l : links) {  // top-down: the parent is already filled in
       const AxisState& p = s.states[l.parent];
-      s.states[l.agent] = {p.position + l.z, p.velocity + l.zdot};
+      s.states[l.agent] = {p.position + (l.z + (l.zdot * h + 0.5 * l.accel * h * h)),
+                           p.velocity + (l.zdot + l.accel * h)};
       s.inputs[l.agent] = l.input;
     }
     run.samples.push_back(std::move(s));
@@ -185,20 +186,7 @@ ExactTreeRun simulate_tree_exact(const PursuitTree& tree, const std::vector<Axis
     while (next_sample < options.sample_times.size() && options.sample_times[next_sample] <= t_next) {
       const double ts = options.sample_times[next_sample++];
       if (ts < t) continue;
-      const double h = ts - t;
-      const double sx0 = x0, sv0 = v0;
-      std::vector<std::pair<double, double>> saved(links.size());
-      for (std::size_t k = 0; k < links.size(); ++k) {
-        saved[k] = {links[k].z, links[k].zdot};
-        links[k].z += links[k].zdot * h + 0.5 * links[k].accel * h * h;
-        links[k].zdot += links[k].accel * h;
-      }
-      x0 += v0 * h + 0.5 * u0 * h * h;
-      v0 += u0 * h;
-      record(ts, u0);
-      x0 = sx0;
-      v0 = sv0;
-      for (std::size_t k = 0; k < links.size(); ++k) std::tie(links[k].z, links[k].zdot) = saved[k];
+      record(ts, ts - t, u0);
     }
     if (all_captured) run.all_captured = true;
     if (all_captured && next_sample >= options.sample_times.size()) break;
