@@ -5,6 +5,7 @@
 #include <sstream>
 
 #include "dynamics/quadrotor/quadrotor_simulation.hpp"
+#include "problems/consensus_tracking/sampled_tree_simulation.hpp"
 #include "problems/quadrotor/time_optimal_outer_loop.hpp"
 
 namespace mast::experiments {
@@ -26,7 +27,7 @@ struct Setup {
 };
 
 struct Flight {
-  std::vector<double> t, z;
+  problems::DifferenceTrajectory z;  // x_i - x_p and its rate at every outer sample
   double handoff = -1, consensus = -1, overshoot = 0, max_tilt = 0;
 };
 
@@ -50,8 +51,9 @@ Flight fly(const Setup& s, double ts) {
       [&](double t, const dynamics::QuadrotorState& x) { return loop(t, x); }, s.duration, rates);
   Flight f;
   for (std::size_t k = 0; k < run.t.size(); ++k) {
-    f.t.push_back(run.t[k]);
-    f.z.push_back(run.x[k](0));
+    f.z.t.push_back(run.t[k]);
+    f.z.e.push_back(run.x[k](0));
+    f.z.e_rate.push_back(run.x[k](3));
     f.overshoot = std::max(f.overshoot, -run.x[k](0));
     f.max_tilt = std::max(f.max_tilt, std::abs(run.x[k](7)));
   }
@@ -63,14 +65,6 @@ Flight fly(const Setup& s, double ts) {
       break;
     }
   return f;
-}
-
-// z of a flight at time t, linear between its samples.
-double at(const Flight& f, double t) {
-  if (t <= f.t.front()) return f.z.front();
-  for (std::size_t k = 1; k < f.t.size(); ++k)
-    if (f.t[k] >= t) return f.z[k - 1] + (f.z[k] - f.z[k - 1]) * (t - f.t[k - 1]) / (f.t[k] - f.t[k - 1]);
-  return f.z.back();
 }
 
 class SamplingLimit : public Experiment {
@@ -101,19 +95,14 @@ class SamplingLimit : public Experiment {
     double first_fail = -1;
     for (std::size_t i = 0; i < flights.size(); ++i) {
       const Flight& f = flights[i];
-      double sum = 0;
-      int n = 0;
-      for (double t = 0; t <= s_.duration; t += 0.005, ++n) {
-        const double d = at(f, t) - at(flights[0], t);
-        sum += d * d;
-      }
-      const double rms = std::sqrt(sum / n);
+      const double rms = problems::rms_deviation(f.z, flights[0].z, 0.005).position;
       const bool failed = f.consensus < 0 || rms > s_.fail_rms;
       if (failed && first_fail < 0) first_fail = s_.sampling_times[i];
       const double thesis = i < s_.thesis_times.size() ? s_.thesis_times[i] : NAN;
       table.add_row({s_.sampling_times[i] * 1e3, f.handoff, f.consensus, thesis, rms, f.overshoot,
                      f.max_tilt / kDegree, failed ? 1.0 : 0.0});
-      for (std::size_t k = 0; k < f.t.size(); ++k) series.add_row({s_.sampling_times[i] * 1e3, f.t[k], f.z[k]});
+      for (std::size_t k = 0; k < f.z.t.size(); ++k)
+        series.add_row({s_.sampling_times[i] * 1e3, f.z.t[k], f.z.e[k]});
       md << "| " << s_.sampling_times[i] * 1e3 << " | " << f.consensus << " | "
          << (std::isnan(thesis) ? std::string("-") : std::to_string(thesis).substr(0, 4)) << " | " << rms
          << " | " << f.overshoot << " | " << (failed ? "fails" : "tracks") << " |\n";
