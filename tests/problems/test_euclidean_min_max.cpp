@@ -19,6 +19,7 @@
 #include "solvers/closed_form/time_optimal_transfer.hpp"
 #include "solvers/nlp/derivative_check.hpp"
 #include "tests/support/property_cases.hpp"
+#include "tests/support/error_of.hpp"
 
 using namespace mast;
 using problems::FollowerInputSet;
@@ -152,12 +153,8 @@ TEST(EuclideanMinMax, ExactJacobianOfTheResidualConstraint) {
 
 TEST(EuclideanMinMax, BadInputsNameTheQuantityAndTheLimit) {
   const auto expect_error = [](auto&& call, const std::string& needle) {
-    try {
-      call();
-      ADD_FAILURE() << "no exception; expected one mentioning '" << needle << "'";
-    } catch (const std::invalid_argument& e) {
-      EXPECT_NE(std::string(e.what()).find(needle), std::string::npos) << e.what();
-    }
+    const std::string m = mast::testing::error_of(call);
+    EXPECT_NE(m.find(needle), std::string::npos) << "expected an error mentioning '" << needle << "': " << m;
   };
   const Eigen::Vector2d z(1, 0), v(0, 0);
   using problems::euclidean_min_max_time;

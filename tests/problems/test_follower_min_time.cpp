@@ -18,6 +18,7 @@
 #include "solvers/closed_form/min_max_pursuit.hpp"
 #include "solvers/closed_form/time_optimal_transfer.hpp"
 #include "tests/support/property_cases.hpp"
+#include "tests/support/error_of.hpp"
 
 using namespace mast;
 using dynamics::PiecewiseConstantInput;
@@ -200,12 +201,8 @@ TEST(FollowerMinTime, LeaderWithSeveralSwitchesBeforeCapture) {
 
 TEST(FollowerMinTime, BadInputsNameTheQuantityAndTheLimit) {
   const auto expect_error = [](auto&& call, const std::string& needle) {
-    try {
-      call();
-      ADD_FAILURE() << "no exception; expected one mentioning '" << needle << "'";
-    } catch (const std::invalid_argument& e) {
-      EXPECT_NE(std::string(e.what()).find(needle), std::string::npos) << e.what();
-    }
+    const std::string m = mast::testing::error_of(call);
+    EXPECT_NE(m.find(needle), std::string::npos) << "expected an error mentioning '" << needle << "': " << m;
   };
   const PiecewiseConstantInput ok{{1.0}, {0.5, -0.5}};
   using problems::follower_min_time_against;
