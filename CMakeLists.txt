@@ -31,6 +31,9 @@ find_package(NLopt REQUIRED)
 find_package(tomlplusplus REQUIRED)
 find_package(nlohmann_json 3 REQUIRED)
 find_package(CLI11 REQUIRED)
+# Header-only; CGAL's own config would otherwise override the build type.
+set(CGAL_DO_NOT_WARN_ABOUT_CMAKE_BUILD_TYPE TRUE)
+find_package(CGAL REQUIRED)
 
 # Every target includes from the repository root: #include "solvers/nlp/problem.hpp".
 set(MAST_ROOT ${CMAKE_CURRENT_SOURCE_DIR})

@@ -1,0 +1,280 @@
+#include "dynamics/traffic/influence_graphs.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <sstream>
+#include <stdexcept>
+
+namespace mast::dynamics::traffic {
+
+namespace {
+
+using Lists = std::vector<std::vector<int>>;
+
+/// Longest-path layers of the modelled vehicles over `in` (in[i]: the vehicles i sees), the
+/// sources (pseudo-vehicle, unmodelled vehicles) being layer 0, so a vehicle that sees only
+/// sources, or nothing, is layer 1. Kahn's algorithm; a vehicle left over lies on a cycle.
+std::vector<int> longest_path_layers(const TrafficScene& scene, const Lists& in, const char* graph) {
+  const int n = scene.size();
+  std::vector<int> layer(static_cast<std::size_t>(n), -1), pending(static_cast<std::size_t>(n), 0);
+  Lists out(static_cast<std::size_t>(n));
+  std::vector<int> ready;
+  for (int i = 0; i < n; ++i) {
+    if (!scene.vehicles[static_cast<std::size_t>(i)].modelled) continue;
+    int& count = pending[static_cast<std::size_t>(i)];
+    for (int j : in[static_cast<std::size_t>(i)]) {
+      if (scene.vehicles[static_cast<std::size_t>(j)].modelled) {
+        out[static_cast<std::size_t>(j)].push_back(i);
+        ++count;
+      }
+    }
+    if (count == 0) ready.push_back(i);
+  }
+  std::vector<int> best(static_cast<std::size_t>(n), 0);  // largest layer seen so far
+  std::size_t done = 0;
+  while (done < ready.size()) {
+    const int i = ready[done++];
+    layer[static_cast<std::size_t>(i)] = best[static_cast<std::size_t>(i)] + 1;
+    for (int k : out[static_cast<std::size_t>(i)]) {
+      best[static_cast<std::size_t>(k)] =
+          std::max(best[static_cast<std::size_t>(k)], layer[static_cast<std::size_t>(i)]);
+      if (--pending[static_cast<std::size_t>(k)] == 0) ready.push_back(k);
+    }
+  }
+  for (int i = 0; i < n; ++i) {
+    if (scene.vehicles[static_cast<std::size_t>(i)].modelled && layer[static_cast<std::size_t>(i)] < 0) {
+      int j = -1;
+      for (int c : in[static_cast<std::size_t>(i)])
+        if (scene.vehicles[static_cast<std::size_t>(c)].modelled && layer[static_cast<std::size_t>(c)] < 0) j = c;
+      const Vehicle& a = scene.vehicles[static_cast<std::size_t>(i)];
+      std::ostringstream msg;
+      msg << "influence graph " << graph << ": vehicles " << i << " (x = " << a.x << " m, y = " << a.y
+          << " m) and " << j << " lie on a cycle of cone edges: their footprints overlap";
+      throw std::invalid_argument(msg.str());
+    }
+  }
+  return layer;
+}
+
+void by_source(std::vector<Influence>& list) {
+  std::sort(list.begin(), list.end(),
+            [](const Influence& a, const Influence& b) { return a.from < b.from; });
+}
+
+/// One lateral side: layers from the road edge and the tight edges (weights set later).
+void lateral_side(const TrafficScene& scene, const Lists& cone, int edge, std::vector<int>& layer,
+                  std::vector<std::vector<Influence>>& out) {
+  const int n = scene.size();
+  layer = longest_path_layers(scene, cone, edge == kLeftEdge ? "X (left cones)" : "X (right cones)");
+  out.assign(static_cast<std::size_t>(n), {});
+  for (int i = 0; i < n; ++i) {
+    if (!scene.vehicles[static_cast<std::size_t>(i)].modelled) continue;
+    const int want = layer[static_cast<std::size_t>(i)] - 1;
+    auto& side = out[static_cast<std::size_t>(i)];
+    for (int j : cone[static_cast<std::size_t>(i)]) {
+      const Vehicle& b = scene.vehicles[static_cast<std::size_t>(j)];
+      if ((b.modelled ? layer[static_cast<std::size_t>(j)] : 0) == want) side.push_back({j, 1});
+    }
+    if (want == 0) side.push_back({edge, 1});
+    by_source(side);
+  }
+}
+
+}  // namespace
+
+int InfluenceGraphs::layers_y() const {
+  int m = 0;
+  for (int l : layer_y) m = std::max(m, l);
+  return m;
+}
+
+bool InfluenceGraphs::same_neighbours(const InfluenceGraphs& other, int i) const {
+  auto ids = [](const std::vector<Influence>& l) {
+    std::vector<int> out;
+    for (const Influence& e : l) out.push_back(e.from);
+    std::sort(out.begin(), out.end());
+    return out;
+  };
+  const auto k = static_cast<std::size_t>(i);
+  return ids(y[k]) == ids(other.y[k]) && ids(left[k]) == ids(other.left[k]) &&
+         ids(right[k]) == ids(other.right[k]);
+}
+
+std::vector<int> modelled_ids(const TrafficScene& scene) {
+  std::vector<int> ids;
+  for (int i = 0; i < scene.size(); ++i)
+    if (scene.vehicles[static_cast<std::size_t>(i)].modelled) ids.push_back(i);
+  return ids;
+}
+
+InfluenceGraphs influence_graphs(const TrafficScene& scene, const ConeGraphs& cones,
+                                 const ConeOptions& cone_options, const InfluenceOptions& o) {
+  const int n = scene.size();
+  if (static_cast<int>(cones.ahead.size()) != n || static_cast<int>(cones.left.size()) != n ||
+      static_cast<int>(cones.right.size()) != n)
+    throw std::invalid_argument("influence graphs: cone graphs do not match the scene's size");
+  if (!std::isfinite(o.leader_y))
+    throw std::invalid_argument("influence graphs: leader_y must be finite");
+  if (!(o.min_distance > 0))
+    throw std::invalid_argument("influence graphs: min_distance must be > 0");
+  InfluenceGraphs g;
+  g.y.resize(static_cast<std::size_t>(n));
+  g.free.assign(static_cast<std::size_t>(n), 0);
+
+  // Y: drop unmodelled vehicles ahead of the pseudo-leader; a_0^y visible within range.
+  Lists ahead(static_cast<std::size_t>(n));
+  std::vector<char> leader_visible(static_cast<std::size_t>(n), 0);
+  for (int i = 0; i < n; ++i) {
+    const Vehicle& a = scene.vehicles[static_cast<std::size_t>(i)];
+    if (!a.modelled) continue;
+    for (int j : cones.ahead[static_cast<std::size_t>(i)]) {
+      const Vehicle& b = scene.vehicles[static_cast<std::size_t>(j)];
+      if (b.modelled || b.y <= o.leader_y) ahead[static_cast<std::size_t>(i)].push_back(j);
+    }
+    const double ahead_of_front = o.leader_y - a.front();
+    leader_visible[static_cast<std::size_t>(i)] =
+        ahead_of_front >= 0 && ahead_of_front <= cone_options.range_y;
+  }
+  g.layer_y = longest_path_layers(scene, ahead, "Y");
+
+  // Reachability from a_0^y: through a visible leader or a reachable modelled vehicle seen.
+  // Layers increase along edges, so visiting in layer order settles every vehicle once.
+  std::vector<int> order = modelled_ids(scene);
+  std::sort(order.begin(), order.end(), [&](int a, int b) {
+    return g.layer_y[static_cast<std::size_t>(a)] < g.layer_y[static_cast<std::size_t>(b)];
+  });
+  std::vector<char> rooted(static_cast<std::size_t>(n), 0);
+  for (int i : order) {
+    bool r = leader_visible[static_cast<std::size_t>(i)] != 0;
+    for (int j : ahead[static_cast<std::size_t>(i)])
+      r = r || (scene.vehicles[static_cast<std::size_t>(j)].modelled && rooted[static_cast<std::size_t>(j)]);
+    rooted[static_cast<std::size_t>(i)] = r;
+    if (!r && o.free_vehicles == FreeVehicles::error) {
+      const Vehicle& a = scene.vehicles[static_cast<std::size_t>(i)];
+      std::ostringstream msg;
+      msg << "influence graph Y: vehicle " << i << " (x = " << a.x << " m, y = " << a.y
+          << " m) has no path from the pseudo-leader a_0^y (Algorithm 7.2.1 assumes one): it sees "
+          << ahead[static_cast<std::size_t>(i)].size() << " vehicle(s) ahead, none of them led, and the "
+          << "pseudo-leader at y = " << o.leader_y << " m is " << o.leader_y - a.front()
+          << " m ahead of its front (range_y = " << cone_options.range_y
+          << " m); set free_vehicles = \"preferred_speed\" to let such vehicles drive alone";
+      throw std::invalid_argument(msg.str());
+    }
+  }
+
+  for (int i = 0; i < n; ++i) {
+    const Vehicle& a = scene.vehicles[static_cast<std::size_t>(i)];
+    if (!a.modelled) continue;
+    const int want = g.layer_y[static_cast<std::size_t>(i)] - 1;
+    auto& list = g.y[static_cast<std::size_t>(i)];
+    for (int j : ahead[static_cast<std::size_t>(i)]) {
+      const Vehicle& b = scene.vehicles[static_cast<std::size_t>(j)];
+      const int lj = b.modelled ? g.layer_y[static_cast<std::size_t>(j)] : 0;
+      if (lj == want) list.push_back({j, 1});
+    }
+    if (want == 0 && leader_visible[static_cast<std::size_t>(i)]) list.push_back({kPseudoLeader, 1});
+    g.free[static_cast<std::size_t>(i)] = list.empty();  // only under FreeVehicles::preferred_speed
+    by_source(list);
+  }
+
+  lateral_side(scene, cones.left, kLeftEdge, g.layer_left, g.left);
+  lateral_side(scene, cones.right, kRightEdge, g.layer_right, g.right);
+  reweight(g, scene, o.leader_y, o.min_distance);
+  return g;
+}
+
+namespace {
+
+/// Weights inversely proportional to the distance (at least `floor`), summing to `total`.
+void weigh(std::vector<Influence>& list, const Vehicle& a, const TrafficScene& scene,
+           double leader_y, double floor, double total) {
+  double sum = 0;
+  for (Influence& e : list) {
+    double d = 0;
+    if (e.from == kPseudoLeader) {
+      d = leader_y - a.y;
+    } else if (e.from == kLeftEdge) {
+      d = a.x;
+    } else if (e.from == kRightEdge) {
+      d = scene.road.width - a.x;
+    } else {
+      const Vehicle& b = scene.vehicles[static_cast<std::size_t>(e.from)];
+      d = std::hypot(a.x - b.x, a.y - b.y);
+    }
+    e.weight = 1.0 / std::max(d, floor);
+    sum += e.weight;
+  }
+  for (Influence& e : list) e.weight *= total / sum;
+}
+
+}  // namespace
+
+void reweight(InfluenceGraphs& g, const TrafficScene& scene, double leader_y, double min_distance) {
+  for (int i = 0; i < g.size(); ++i) {
+    const Vehicle& a = scene.vehicles[static_cast<std::size_t>(i)];
+    const auto k = static_cast<std::size_t>(i);
+    weigh(g.y[k], a, scene, leader_y, min_distance, 1.0);
+    weigh(g.left[k], a, scene, leader_y, min_distance, 0.5);
+    weigh(g.right[k], a, scene, leader_y, min_distance, 0.5);
+  }
+}
+
+namespace {
+
+/// Node index of `from` in a Laplacian over [source, modelled..., (right edge)].
+int node_of(int from, const std::vector<int>& position, int k) {
+  if (from == kPseudoLeader || from == kLeftEdge) return 0;
+  if (from == kRightEdge) return k + 1;
+  return position[static_cast<std::size_t>(from)];  // -1 for unmodelled
+}
+
+Eigen::SparseMatrix<double> laplacian(const std::vector<std::vector<Influence>>& lists,
+                                      const std::vector<int>& modelled, int size) {
+  int n = 0;
+  for (int id : modelled) n = std::max(n, id + 1);
+  n = std::max<int>(n, static_cast<int>(lists.size()));
+  std::vector<int> position(static_cast<std::size_t>(n), -1);
+  const int k = static_cast<int>(modelled.size());
+  for (int r = 0; r < k; ++r) position[static_cast<std::size_t>(modelled[static_cast<std::size_t>(r)])] = r + 1;
+  std::vector<Eigen::Triplet<double>> t;
+  for (int r = 0; r < k; ++r) {
+    double diagonal = 0;
+    for (const Influence& e : lists[static_cast<std::size_t>(modelled[static_cast<std::size_t>(r)])]) {
+      const int c = node_of(e.from, position, k);
+      if (c < 0) continue;  // unmodelled neighbour: in D-bar, P and Q, not in L
+      t.emplace_back(r + 1, c, -e.weight);
+      diagonal += e.weight;
+    }
+    t.emplace_back(r + 1, r + 1, diagonal);
+  }
+  Eigen::SparseMatrix<double> L(size, size);
+  L.setFromTriplets(t.begin(), t.end());
+  return L;
+}
+
+}  // namespace
+
+Eigen::SparseMatrix<double> longitudinal_laplacian(const InfluenceGraphs& g,
+                                                   const std::vector<int>& modelled) {
+  return laplacian(g.y, modelled, static_cast<int>(modelled.size()) + 1);
+}
+
+Eigen::SparseMatrix<double> lateral_laplacian(const InfluenceGraphs& g,
+                                              const std::vector<int>& modelled) {
+  std::vector<std::vector<Influence>> both = g.left;
+  for (std::size_t i = 0; i < both.size(); ++i)
+    both[i].insert(both[i].end(), g.right[i].begin(), g.right[i].end());
+  return laplacian(both, modelled, static_cast<int>(modelled.size()) + 2);
+}
+
+Eigen::VectorXd unmodelled_weight(const InfluenceGraphs& g, const std::vector<int>& modelled) {
+  Eigen::VectorXd d = Eigen::VectorXd::Zero(static_cast<Eigen::Index>(modelled.size()));
+  std::vector<char> is_modelled(g.y.size(), 0);
+  for (int id : modelled) is_modelled[static_cast<std::size_t>(id)] = 1;
+  for (std::size_t r = 0; r < modelled.size(); ++r)
+    for (const Influence& e : g.y[static_cast<std::size_t>(modelled[r])])
+      if (e.from >= 0 && !is_modelled[static_cast<std::size_t>(e.from)]) d(static_cast<Eigen::Index>(r)) += e.weight;
+  return d;
+}
+
+}  // namespace mast::dynamics::traffic

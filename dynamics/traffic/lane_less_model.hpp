@@ -1,0 +1,115 @@
+#pragma once
+// The lane-less traffic models, written once (thesis 7.3, 8.2; issue 7 item 4), templated on the
+// scalar so that the simulation, the identification NLP (AutoDiffScalar) and the tests share it.
+//
+// For a modelled vehicle i with Y neighbours N_i^y and X neighbours N_i^x (influence_graphs):
+//   y_i'' = sum_{j in N_i^y} w_ij (k_y (y_j - y_i) + b_y (v_yj - v_yi)) - k_y (g_y + k~ v_yi)
+//           - m |v_xi|
+//   x_i'' = sum_{j in N_i^x} w_ij (k_x (x_j - x_i) + b_x (v_xj - v_xi))
+// This is the matrix form (7.2) (errata 7: (7.1) garbles the signs; at rest each vehicle sits
+// g_y + k~ v_y0 behind the weighted average of its neighbours), (7.4), the coupled model (7.5)
+// with m > 0, and the switched heterogeneous model (8.2) with k~ = 0, neighbours from M and
+// M-bar and the clean gap term -k_y g_y (errata 8). Every Y weight sum is 1, so the gap term
+// is -k_y g_y once per vehicle. Neighbour kPseudoLeader is a_0^y (y = leader_y, v = v_y0);
+// kLeftEdge / kRightEdge are the road edges (x = 0 / width, v = 0).
+// A free vehicle (no path from a_0^y, FreeVehicles::preferred_speed) has no Y neighbours and
+// y_i'' = b_y (v_y0 - v_yi) - m |v_xi|.
+//
+// State of the modelled vehicles, in the order of `modelled`: s[4r..4r+3] = (x, y, v_x, v_y).
+#include <Eigen/Core>
+#include <cmath>
+#include <vector>
+
+#include "dynamics/traffic/influence_graphs.hpp"
+#include "dynamics/traffic/traffic_scene.hpp"
+
+namespace mast::dynamics::traffic {
+
+template <class Scalar>
+struct LaneLessGains {
+  Scalar k_y = 1;      // 1/s^2, spacing gain along the road
+  Scalar b_y = 1.5;    // 1/s, relative-speed gain along the road
+  Scalar g_y = 5;      // m, spacing at standstill (centre to centre)
+  Scalar k_tilde = 0;  // s, time headway k~ (7.1): target spacing g_y + k~ v
+  Scalar k_x = 1;      // 1/s^2, lateral spacing gain
+  Scalar b_x = 1.5;    // 1/s, lateral relative-speed gain
+  Scalar m = 0;        // 1/s, slow-down per unit |v_x| of (7.5)
+  Scalar v_y0 = 10;    // m/s, preferred speed (velocity of a_0^y)
+};
+
+/// Where the current state of every vehicle id lives: row_of[id] >= 0 is its index r in the
+/// modelled state; -1 means unmodelled, read from others[id] (x, y, vx, vy at the same time).
+struct LaneLessFrame {
+  const InfluenceGraphs* graphs = nullptr;
+  const std::vector<int>* modelled = nullptr;
+  const std::vector<int>* row_of = nullptr;
+  const std::vector<Vehicle>* others = nullptr;
+  double road_width = 12;
+};
+
+/// s' = f(s) for the modelled vehicles, with the pseudo-leader at leader_y.
+template <class Scalar, class State>
+Eigen::Matrix<Scalar, Eigen::Dynamic, 1> lane_less_rhs(const LaneLessFrame& f,
+                                                       const LaneLessGains<Scalar>& p,
+                                                       const Scalar& leader_y, const State& s) {
+  using std::abs;
+  const std::vector<int>& modelled = *f.modelled;
+  const auto k = static_cast<Eigen::Index>(modelled.size());
+  Eigen::Matrix<Scalar, Eigen::Dynamic, 1> ds(4 * k);
+  for (Eigen::Index r = 0; r < k; ++r) {
+    const int id = modelled[static_cast<std::size_t>(r)];
+    const Scalar& x = s(4 * r), y = s(4 * r + 1), vx = s(4 * r + 2), vy = s(4 * r + 3);
+    ds(4 * r) = vx;
+    ds(4 * r + 1) = vy;
+    Scalar ax(0), ay(0);
+    for (const auto* side : {&f.graphs->left, &f.graphs->right})
+    for (const Influence& e : (*side)[static_cast<std::size_t>(id)]) {
+      if (e.from == kLeftEdge) {
+        ax += e.weight * (p.k_x * (Scalar(0) - x) - p.b_x * vx);
+      } else if (e.from == kRightEdge) {
+        ax += e.weight * (p.k_x * (Scalar(f.road_width) - x) - p.b_x * vx);
+      } else {
+        const int row = (*f.row_of)[static_cast<std::size_t>(e.from)];
+        if (row >= 0) {
+          ax += e.weight * (p.k_x * (s(4 * row) - x) + p.b_x * (s(4 * row + 2) - vx));
+        } else {
+          const Vehicle& o = (*f.others)[static_cast<std::size_t>(e.from)];
+          ax += e.weight * (p.k_x * (o.x - x) + p.b_x * (o.vx - vx));
+        }
+      }
+    }
+    const auto& ny = f.graphs->y[static_cast<std::size_t>(id)];
+    if (ny.empty()) {  // free vehicle: the preferred speed only
+      ay = p.b_y * (p.v_y0 - vy);
+    } else {
+      for (const Influence& e : ny) {
+        if (e.from == kPseudoLeader) {
+          ay += e.weight * (p.k_y * (leader_y - y) + p.b_y * (p.v_y0 - vy));
+        } else {
+          const int row = (*f.row_of)[static_cast<std::size_t>(e.from)];
+          if (row >= 0) {
+            ay += e.weight * (p.k_y * (s(4 * row + 1) - y) + p.b_y * (s(4 * row + 3) - vy));
+          } else {
+            const Vehicle& o = (*f.others)[static_cast<std::size_t>(e.from)];
+            ay += e.weight * (p.k_y * (o.y - y) + p.b_y * (o.vy - vy));
+          }
+        }
+      }
+      ay -= p.k_y * (p.g_y + p.k_tilde * vy);
+    }
+    ay -= p.m * abs(vx);
+    ds(4 * r + 2) = ax;
+    ds(4 * r + 3) = ay;
+  }
+  return ds;
+}
+
+/// Gamma-tilde of (8.3) for one graph: the longitudinal disagreement dynamics of the modelled
+/// vehicles relative to a_0^y, [0 I; -k_y (L~ + D~) -b_y (L~ + D~) - k_y k~ I] (2k x 2k), with
+/// L~ the Laplacian without a_0^y's row and column and D~ the weight given to unmodelled
+/// vehicles. Hurwitz whenever every vehicle has a path from a_0^y (the proof of Theorem 12).
+Eigen::MatrixXd longitudinal_disagreement_matrix(const InfluenceGraphs& g,
+                                                 const std::vector<int>& modelled,
+                                                 const LaneLessGains<double>& p);
+
+}  // namespace mast::dynamics::traffic

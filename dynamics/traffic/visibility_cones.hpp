@@ -1,0 +1,68 @@
+#pragma once
+// Visibility cones of lane-less traffic (thesis 7.2.1-7.2.2, Fig. 7.1-7.2; issue 7 item 2).
+//
+// Each modelled driver has one cone ahead (for longitudinal motion) and one to each side (for
+// lateral motion). A cone is the triangle with its apex at the driver's viewpoint, its axis
+// along +Y (ahead), -X (left) or +X (right), full opening angle aov < 180 degrees and depth D
+// along the axis:
+//   ahead: apex (x, front), corners apex + D (-tan(aov_y/2), 1) and apex + D (tan(aov_y/2), 1)
+//   left:  apex (left, y),  corners apex + D (-1, -tan(aov_x/2)) and apex + D (-1, tan(aov_x/2))
+//   right: apex (right, y), corners apex + D (1, -tan(aov_x/2)) and apex + D (1, tan(aov_x/2))
+// D is the configured range, cut to 1 m beyond the farthest footprint edge of the scene in that
+// direction (ahead: the largest front; sideways: the road edge), so an unbounded range gives a
+// triangle that holds everything the unbounded wedge would. The corners are rounded to doubles
+// once; from then on the cone is that exact triangle.
+//
+// Vehicle j is inside driver i's cone when j's footprint (closed rectangle) intersects the
+// closed triangle, decided by CGAL's exact predicates (Epick: filtered, exact fallback), so a
+// footprint that only touches a cone edge counts and rounding never flips an answer. A driver
+// never sees itself; unmodelled drivers (M-bar) have no incoming edges, so their lists are
+// empty (8.1.1).
+//
+// cone_graphs finds candidates with a CGAL Kd-tree over the footprint centres: a box query of
+// the triangle's bounding box grown by the largest half-length and half-width (plus a margin
+// for rounding) returns every vehicle whose footprint can touch the cone, then the exact test
+// decides. Building costs O(n log n) for the tree plus one query per cone, O(log n + k) for k
+// candidates: with a finite range and bounded density, O(n log n) for all graphs. (An
+// unbounded range makes the cones reach the end of the road, and the graphs themselves have
+// O(n^2) edges.) cone_graphs_brute_force tests every pair with the same triangle and predicate.
+#include <limits>
+#include <vector>
+
+#include "dynamics/traffic/traffic_scene.hpp"
+
+namespace mast::dynamics::traffic {
+
+struct ConeOptions {
+  double aov_y = 1.0471975511965976;  // rad, full angle of the cone ahead, in (0, pi); 60 deg
+  double range_y = std::numeric_limits<double>::infinity();  // m, depth ahead, > 0
+  double aov_x = 2.0943951023931953;  // rad, full angle of each side cone, in (0, pi); 120 deg
+  double range_x = std::numeric_limits<double>::infinity();  // m, depth sideways, > 0
+};
+
+/// Per vehicle i: the ids of the vehicles inside its cones, ascending (empty for unmodelled i).
+struct ConeGraphs {
+  std::vector<std::vector<int>> ahead, left, right;
+};
+
+/// Throws std::invalid_argument naming the key, value and limit for an angle outside (0, pi)
+/// (aov >= 180 degrees would let a driver see behind itself and make the graphs cyclic) or a
+/// range that is not positive.
+void validate_cone_options(const ConeOptions& options);
+
+/// One cone as its three corners (apex first), as used by both builders. farthest_front: the
+/// largest front() in the scene.
+enum class ConeSide { ahead, left, right };
+struct ConeTriangle {
+  double x[3], y[3];
+};
+ConeTriangle cone_triangle(const TrafficScene& scene, int i, ConeSide side,
+                           const ConeOptions& options, double farthest_front);
+
+/// Kd-tree candidates + exact test. Validates the scene and the options.
+ConeGraphs cone_graphs(const TrafficScene& scene, const ConeOptions& options);
+
+/// Every pair, same triangles and predicate: the reference for tests.
+ConeGraphs cone_graphs_brute_force(const TrafficScene& scene, const ConeOptions& options);
+
+}  // namespace mast::dynamics::traffic
