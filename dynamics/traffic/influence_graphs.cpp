@@ -11,49 +11,89 @@ namespace {
 
 using Lists = std::vector<std::vector<int>>;
 
+struct Layering {
+  std::vector<int> layer;  // per vehicle, -1 for unmodelled
+  std::vector<int> order;  // modelled vehicles in a topological order (sources first)
+};
+
+[[noreturn]] void cycle_error(const TrafficScene& scene, const Lists& in, const std::vector<int>& layer,
+                              const char* graph) {
+  for (int i = 0; i < scene.size(); ++i) {
+    if (!scene.vehicles[static_cast<std::size_t>(i)].modelled || layer[static_cast<std::size_t>(i)] >= 0) continue;
+    int j = -1;
+    for (int c : in[static_cast<std::size_t>(i)])
+      if (scene.vehicles[static_cast<std::size_t>(c)].modelled && layer[static_cast<std::size_t>(c)] < 0) j = c;
+    const Vehicle& a = scene.vehicles[static_cast<std::size_t>(i)];
+    std::ostringstream msg;
+    msg << "influence graph " << graph << ": vehicles " << i << " (x = " << a.x << " m, y = " << a.y
+        << " m) and " << j << " lie on a cycle of cone edges: their footprints overlap";
+    throw std::invalid_argument(msg.str());
+  }
+  throw std::logic_error("cycle_error: no vehicle left unlayered");
+}
+
 /// Longest-path layers of the modelled vehicles over `in` (in[i]: the vehicles i sees), the
 /// sources (pseudo-vehicle, unmodelled vehicles) being layer 0, so a vehicle that sees only
-/// sources, or nothing, is layer 1. Kahn's algorithm; a vehicle left over lies on a cycle.
-std::vector<int> longest_path_layers(const TrafficScene& scene, const Lists& in, const char* graph) {
+/// sources, or nothing, is layer 1. A cone only reaches footprints whose edge facing the driver
+/// is at or beyond the driver's own (front for Y, left side for the left cones, right side for
+/// the right ones), so sorting by that edge (`key`, ascending) is a topological order unless two
+/// edges tie; then, and to report a cycle, Kahn's algorithm decides.
+template <class Key>
+Layering longest_path_layers(const TrafficScene& scene, const Lists& in, Key key, const char* graph) {
   const int n = scene.size();
-  std::vector<int> layer(static_cast<std::size_t>(n), -1), pending(static_cast<std::size_t>(n), 0);
-  Lists out(static_cast<std::size_t>(n));
-  std::vector<int> ready;
+  Layering out;
+  out.layer.assign(static_cast<std::size_t>(n), -1);
+  std::vector<std::pair<double, int>> keyed;
+  keyed.reserve(static_cast<std::size_t>(n));
+  for (int i = 0; i < n; ++i)
+    if (scene.vehicles[static_cast<std::size_t>(i)].modelled) keyed.emplace_back(key(scene.vehicles[static_cast<std::size_t>(i)]), i);
+  std::sort(keyed.begin(), keyed.end());
+  out.order.reserve(keyed.size());
+  for (const auto& kv : keyed) out.order.push_back(kv.second);
+  bool sorted_ok = true;
+  for (int i : out.order) {
+    int best = 0;
+    for (int j : in[static_cast<std::size_t>(i)]) {
+      if (!scene.vehicles[static_cast<std::size_t>(j)].modelled) continue;
+      const int lj = out.layer[static_cast<std::size_t>(j)];
+      if (lj < 0) {
+        sorted_ok = false;
+        break;
+      }
+      best = std::max(best, lj);
+    }
+    if (!sorted_ok) break;
+    out.layer[static_cast<std::size_t>(i)] = best + 1;
+  }
+  if (sorted_ok) return out;
+
+  // Kahn's algorithm.
+  out.layer.assign(static_cast<std::size_t>(n), -1);
+  out.order.clear();
+  std::vector<int> pending(static_cast<std::size_t>(n), 0), best(static_cast<std::size_t>(n), 0);
+  Lists next(static_cast<std::size_t>(n));
   for (int i = 0; i < n; ++i) {
     if (!scene.vehicles[static_cast<std::size_t>(i)].modelled) continue;
-    int& count = pending[static_cast<std::size_t>(i)];
     for (int j : in[static_cast<std::size_t>(i)]) {
       if (scene.vehicles[static_cast<std::size_t>(j)].modelled) {
-        out[static_cast<std::size_t>(j)].push_back(i);
-        ++count;
+        next[static_cast<std::size_t>(j)].push_back(i);
+        ++pending[static_cast<std::size_t>(i)];
       }
     }
-    if (count == 0) ready.push_back(i);
+    if (pending[static_cast<std::size_t>(i)] == 0) out.order.push_back(i);
   }
-  std::vector<int> best(static_cast<std::size_t>(n), 0);  // largest layer seen so far
-  std::size_t done = 0;
-  while (done < ready.size()) {
-    const int i = ready[done++];
-    layer[static_cast<std::size_t>(i)] = best[static_cast<std::size_t>(i)] + 1;
-    for (int k : out[static_cast<std::size_t>(i)]) {
-      best[static_cast<std::size_t>(k)] =
-          std::max(best[static_cast<std::size_t>(k)], layer[static_cast<std::size_t>(i)]);
-      if (--pending[static_cast<std::size_t>(k)] == 0) ready.push_back(k);
+  for (std::size_t done = 0; done < out.order.size(); ++done) {
+    const int i = out.order[done];
+    out.layer[static_cast<std::size_t>(i)] = best[static_cast<std::size_t>(i)] + 1;
+    for (int k : next[static_cast<std::size_t>(i)]) {
+      best[static_cast<std::size_t>(k)] = std::max(best[static_cast<std::size_t>(k)], out.layer[static_cast<std::size_t>(i)]);
+      if (--pending[static_cast<std::size_t>(k)] == 0) out.order.push_back(k);
     }
   }
-  for (int i = 0; i < n; ++i) {
-    if (scene.vehicles[static_cast<std::size_t>(i)].modelled && layer[static_cast<std::size_t>(i)] < 0) {
-      int j = -1;
-      for (int c : in[static_cast<std::size_t>(i)])
-        if (scene.vehicles[static_cast<std::size_t>(c)].modelled && layer[static_cast<std::size_t>(c)] < 0) j = c;
-      const Vehicle& a = scene.vehicles[static_cast<std::size_t>(i)];
-      std::ostringstream msg;
-      msg << "influence graph " << graph << ": vehicles " << i << " (x = " << a.x << " m, y = " << a.y
-          << " m) and " << j << " lie on a cycle of cone edges: their footprints overlap";
-      throw std::invalid_argument(msg.str());
-    }
-  }
-  return layer;
+  for (int i = 0; i < n; ++i)
+    if (scene.vehicles[static_cast<std::size_t>(i)].modelled && out.layer[static_cast<std::size_t>(i)] < 0)
+      cycle_error(scene, in, out.layer, graph);
+  return out;
 }
 
 void by_source(std::vector<Influence>& list) {
@@ -65,8 +105,11 @@ void by_source(std::vector<Influence>& list) {
 void lateral_side(const TrafficScene& scene, const Lists& cone, int edge, std::vector<int>& layer,
                   std::vector<std::vector<Influence>>& out) {
   const int n = scene.size();
-  layer = longest_path_layers(scene, cone, edge == kLeftEdge ? "X (left cones)" : "X (right cones)");
-  out.assign(static_cast<std::size_t>(n), {});
+  layer = edge == kLeftEdge
+              ? longest_path_layers(scene, cone, [](const Vehicle& v) { return v.left(); }, "X (left cones)").layer
+              : longest_path_layers(scene, cone, [](const Vehicle& v) { return -v.right(); }, "X (right cones)").layer;
+  out.resize(static_cast<std::size_t>(n));
+  for (auto& l : out) l.clear();
   for (int i = 0; i < n; ++i) {
     if (!scene.vehicles[static_cast<std::size_t>(i)].modelled) continue;
     const int want = layer[static_cast<std::size_t>(i)] - 1;
@@ -89,15 +132,12 @@ int InfluenceGraphs::layers_y() const {
 }
 
 bool InfluenceGraphs::same_neighbours(const InfluenceGraphs& other, int i) const {
-  auto ids = [](const std::vector<Influence>& l) {
-    std::vector<int> out;
-    for (const Influence& e : l) out.push_back(e.from);
-    std::sort(out.begin(), out.end());
-    return out;
+  auto same = [](const std::vector<Influence>& a, const std::vector<Influence>& b) {
+    return std::equal(a.begin(), a.end(), b.begin(), b.end(),
+                      [](const Influence& p, const Influence& q) { return p.from == q.from; });
   };
   const auto k = static_cast<std::size_t>(i);
-  return ids(y[k]) == ids(other.y[k]) && ids(left[k]) == ids(other.left[k]) &&
-         ids(right[k]) == ids(other.right[k]);
+  return same(y[k], other.y[k]) && same(left[k], other.left[k]) && same(right[k], other.right[k]);
 }
 
 std::vector<int> modelled_ids(const TrafficScene& scene) {
@@ -109,6 +149,13 @@ std::vector<int> modelled_ids(const TrafficScene& scene) {
 
 InfluenceGraphs influence_graphs(const TrafficScene& scene, const ConeGraphs& cones,
                                  const ConeOptions& cone_options, const InfluenceOptions& o) {
+  InfluenceGraphs g;
+  influence_graphs(scene, cones, cone_options, o, g);
+  return g;
+}
+
+void influence_graphs(const TrafficScene& scene, const ConeGraphs& cones,
+                      const ConeOptions& cone_options, const InfluenceOptions& o, InfluenceGraphs& g) {
   const int n = scene.size();
   if (static_cast<int>(cones.ahead.size()) != n || static_cast<int>(cones.left.size()) != n ||
       static_cast<int>(cones.right.size()) != n)
@@ -117,34 +164,39 @@ InfluenceGraphs influence_graphs(const TrafficScene& scene, const ConeGraphs& co
     throw std::invalid_argument("influence graphs: leader_y must be finite");
   if (!(o.min_distance > 0))
     throw std::invalid_argument("influence graphs: min_distance must be > 0");
-  InfluenceGraphs g;
   g.y.resize(static_cast<std::size_t>(n));
+  for (auto& l : g.y) l.clear();
   g.free.assign(static_cast<std::size_t>(n), 0);
 
-  // Y: drop unmodelled vehicles ahead of the pseudo-leader; a_0^y visible within range.
-  Lists ahead(static_cast<std::size_t>(n));
+  // Y: drop unmodelled vehicles ahead of the pseudo-leader (copying the lists only if there
+  // are any); a_0^y visible within range.
+  bool drop = false;
+  for (const Vehicle& b : scene.vehicles) drop = drop || (!b.modelled && b.y > o.leader_y);
+  Lists filtered;
+  if (drop) {
+    filtered.resize(static_cast<std::size_t>(n));
+    for (int i = 0; i < n; ++i)
+      for (int j : cones.ahead[static_cast<std::size_t>(i)]) {
+        const Vehicle& b = scene.vehicles[static_cast<std::size_t>(j)];
+        if (b.modelled || b.y <= o.leader_y) filtered[static_cast<std::size_t>(i)].push_back(j);
+      }
+  }
+  const Lists& ahead = drop ? filtered : cones.ahead;
   std::vector<char> leader_visible(static_cast<std::size_t>(n), 0);
   for (int i = 0; i < n; ++i) {
     const Vehicle& a = scene.vehicles[static_cast<std::size_t>(i)];
     if (!a.modelled) continue;
-    for (int j : cones.ahead[static_cast<std::size_t>(i)]) {
-      const Vehicle& b = scene.vehicles[static_cast<std::size_t>(j)];
-      if (b.modelled || b.y <= o.leader_y) ahead[static_cast<std::size_t>(i)].push_back(j);
-    }
     const double ahead_of_front = o.leader_y - a.front();
     leader_visible[static_cast<std::size_t>(i)] =
         ahead_of_front >= 0 && ahead_of_front <= cone_options.range_y;
   }
-  g.layer_y = longest_path_layers(scene, ahead, "Y");
+  Layering y = longest_path_layers(scene, ahead, [](const Vehicle& v) { return -v.front(); }, "Y");
+  g.layer_y = std::move(y.layer);
 
-  // Reachability from a_0^y: through a visible leader or a reachable modelled vehicle seen.
-  // Layers increase along edges, so visiting in layer order settles every vehicle once.
-  std::vector<int> order = modelled_ids(scene);
-  std::sort(order.begin(), order.end(), [&](int a, int b) {
-    return g.layer_y[static_cast<std::size_t>(a)] < g.layer_y[static_cast<std::size_t>(b)];
-  });
+  // Reachability from a_0^y: through a visible leader or a reachable modelled vehicle seen,
+  // settled in the topological order of the layering.
   std::vector<char> rooted(static_cast<std::size_t>(n), 0);
-  for (int i : order) {
+  for (int i : y.order) {
     bool r = leader_visible[static_cast<std::size_t>(i)] != 0;
     for (int j : ahead[static_cast<std::size_t>(i)])
       r = r || (scene.vehicles[static_cast<std::size_t>(j)].modelled && rooted[static_cast<std::size_t>(j)]);
@@ -180,7 +232,6 @@ InfluenceGraphs influence_graphs(const TrafficScene& scene, const ConeGraphs& co
   lateral_side(scene, cones.left, kLeftEdge, g.layer_left, g.left);
   lateral_side(scene, cones.right, kRightEdge, g.layer_right, g.right);
   reweight(g, scene, o.leader_y, o.min_distance);
-  return g;
 }
 
 namespace {

@@ -73,6 +73,10 @@ struct InfluenceGraphs {
 /// vehicles.
 InfluenceGraphs influence_graphs(const TrafficScene& scene, const ConeGraphs& cones,
                                  const ConeOptions& cone_options, const InfluenceOptions& options);
+/// The same into `out`, reusing its lists' memory.
+void influence_graphs(const TrafficScene& scene, const ConeGraphs& cones,
+                      const ConeOptions& cone_options, const InfluenceOptions& options,
+                      InfluenceGraphs& out);
 
 /// Weights of the same edges recomputed from the distances in `scene` with the pseudo-leader
 /// at leader_y (the rule above).

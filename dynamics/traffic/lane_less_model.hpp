@@ -47,15 +47,14 @@ struct LaneLessFrame {
   double road_width = 12;
 };
 
-/// s' = f(s) for the modelled vehicles, with the pseudo-leader at leader_y.
-template <class Scalar, class State>
-Eigen::Matrix<Scalar, Eigen::Dynamic, 1> lane_less_rhs(const LaneLessFrame& f,
-                                                       const LaneLessGains<Scalar>& p,
-                                                       const Scalar& leader_y, const State& s) {
+/// ds = f(s) for the modelled vehicles, with the pseudo-leader at leader_y; ds must have the
+/// size of s (no allocation, for the simulation's stages).
+template <class Scalar, class State, class Out>
+void lane_less_rhs_into(const LaneLessFrame& f, const LaneLessGains<Scalar>& p,
+                        const Scalar& leader_y, const State& s, Out& ds) {
   using std::abs;
   const std::vector<int>& modelled = *f.modelled;
   const auto k = static_cast<Eigen::Index>(modelled.size());
-  Eigen::Matrix<Scalar, Eigen::Dynamic, 1> ds(4 * k);
   for (Eigen::Index r = 0; r < k; ++r) {
     const int id = modelled[static_cast<std::size_t>(r)];
     const Scalar& x = s(4 * r), y = s(4 * r + 1), vx = s(4 * r + 2), vy = s(4 * r + 3);
@@ -101,6 +100,15 @@ Eigen::Matrix<Scalar, Eigen::Dynamic, 1> lane_less_rhs(const LaneLessFrame& f,
     ds(4 * r + 2) = ax;
     ds(4 * r + 3) = ay;
   }
+}
+
+/// s' = f(s) for the modelled vehicles, with the pseudo-leader at leader_y.
+template <class Scalar, class State>
+Eigen::Matrix<Scalar, Eigen::Dynamic, 1> lane_less_rhs(const LaneLessFrame& f,
+                                                       const LaneLessGains<Scalar>& p,
+                                                       const Scalar& leader_y, const State& s) {
+  Eigen::Matrix<Scalar, Eigen::Dynamic, 1> ds(s.size());
+  lane_less_rhs_into(f, p, leader_y, s, ds);
   return ds;
 }
 

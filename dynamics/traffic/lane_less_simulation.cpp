@@ -5,7 +5,6 @@
 #include <sstream>
 #include <stdexcept>
 
-#include "dynamics/integrators/rk4.hpp"
 
 namespace mast::dynamics::traffic {
 
@@ -112,6 +111,7 @@ LaneLessTrace simulate_lane_less(const TrafficScene& scene,
     s.segment<4>(4 * r) << v.x, v.y, v.vx, v.vy;
   }
 
+  Eigen::VectorXd k1(4 * k), k2(4 * k), k3(4 * k), k4(4 * k), stage(4 * k);
   TrafficScene current = scene;  // positions at the current update
   auto sync = [&](double t) {
     env.move_unmodelled(t);
@@ -124,13 +124,15 @@ LaneLessTrace simulate_lane_less(const TrafficScene& scene,
   auto sample = [&](double t) {
     trace.samples.push_back({t, leader_at(t), current.vehicles});
   };
-  auto build = [&](double t) {
+  ConeGraphs cones;  // reused at every rebuild
+  auto build_into = [&](double t, InfluenceGraphs& out) {
     InfluenceOptions io;
     io.leader_y = leader_at(t);
     io.free_vehicles = o.free_vehicles;
     io.min_distance = o.min_distance;
     try {
-      return influence_graphs(current, cone_graphs(current, o.cones), o.cones, io);
+      cone_graphs(current, o.cones, ConeSearch::sorted_y, cones);
+      influence_graphs(current, cones, o.cones, io, out);
     } catch (const std::invalid_argument& e) {
       std::ostringstream msg;
       msg << "at t = " << t << " s: " << e.what();
@@ -142,7 +144,8 @@ LaneLessTrace simulate_lane_less(const TrafficScene& scene,
   const long every = o.output_interval > 0 ? std::lround(o.output_interval / o.step) : 0;
   sync(0);
   sample(0);
-  InfluenceGraphs graph = build(0);
+  InfluenceGraphs graph, next;
+  build_into(0, graph);
   double since_switch = 0;
   trace.interval_start.push_back(0);
   if (o.keep_graphs) trace.graphs.push_back(graph);
@@ -159,21 +162,22 @@ LaneLessTrace simulate_lane_less(const TrafficScene& scene,
     const double t1 = std::min(o.duration, static_cast<double>(u + 1) * o.step);
     if (u > 0) {
       sync(t0);
+      trace.max_off_road = std::max(trace.max_off_road, off_road(current));
       const double leader = leader_at(t0);
       if (o.fixed_graph) {
         if (o.reweight_every_step) reweight(graph, current, leader, o.min_distance);
       } else {
-        InfluenceGraphs next = build(t0);
+        build_into(t0, next);
         GraphSwitchRecord rec{t0, {}};
         for (int id : modelled)
           if (!graph.same_neighbours(next, id)) rec.changed.push_back(id);
         if (rec.changed.empty()) {
-          if (o.reweight_every_step) graph = std::move(next);  // same edges, current distances
+          if (o.reweight_every_step) std::swap(graph, next);  // same edges, current distances
         } else if (since_switch + 1e-9 < o.min_hold) {
           ++trace.held_switches;  // hysteresis: keep the current edges
           if (o.reweight_every_step) reweight(graph, current, leader, o.min_distance);
         } else {
-          graph = std::move(next);
+          std::swap(graph, next);
           since_switch = 0;
           trace.switches.push_back(std::move(rec));
           trace.interval_start.push_back(t0);
@@ -183,12 +187,21 @@ LaneLessTrace simulate_lane_less(const TrafficScene& scene,
     }
     const double h = (t1 - t0) / o.substeps;
     for (int q = 0; q < o.substeps; ++q) {
+      // Classical RK4 (as dynamics/integrators/rk4.hpp) on preallocated stages: the state of a
+      // large scene is too big to allocate four times per step.
       const double ta = t0 + q * h;
-      auto f = [&](double t, const Eigen::VectorXd& x) -> Eigen::VectorXd {
+      auto f = [&](double t, const Eigen::VectorXd& x, Eigen::VectorXd& out) {
         env.move_unmodelled(t);
-        return lane_less_rhs(frame, p, leader_at(t), x);
+        lane_less_rhs_into(frame, p, leader_at(t), x, out);
       };
-      s = rk4_step(f, ta, s, h);
+      f(ta, s, k1);
+      stage = s + (h / 2) * k1;
+      f(ta + h / 2, stage, k2);
+      stage = s + (h / 2) * k2;
+      f(ta + h / 2, stage, k3);
+      stage = s + h * k3;
+      f(ta + h, stage, k4);
+      s += (h / 6) * (k1 + 2 * k2 + 2 * k3 + k4);
     }
     since_switch += t1 - t0;
     ++trace.updates;

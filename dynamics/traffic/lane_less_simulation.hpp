@@ -67,6 +67,7 @@ struct LaneLessTrace {
   long updates = 0;                     // graph updates performed
   long vehicle_updates = 0;             // updates x modelled vehicles
   int held_switches = 0;                // changes postponed by min_hold
+  double max_off_road = 0;              // m, largest reach of a footprint beyond an edge
 };
 
 /// Throws std::invalid_argument naming the option (or the scene's vehicle) that is out of

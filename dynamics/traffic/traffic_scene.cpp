@@ -1,5 +1,6 @@
 #include "dynamics/traffic/traffic_scene.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <sstream>
 #include <stdexcept>
@@ -16,7 +17,7 @@ namespace {
 
 }  // namespace
 
-void validate_scene(const TrafficScene& scene) {
+void validate_scene(const TrafficScene& scene, bool on_road) {
   const double d = scene.road.width;
   if (!(std::isfinite(d) && d > 0)) {
     std::ostringstream msg;
@@ -31,13 +32,13 @@ void validate_scene(const TrafficScene& scene) {
     if (!std::isfinite(v.vy)) fail(i, "vy", v.vy, "m/s must be finite");
     if (!(std::isfinite(v.length) && v.length > 0)) fail(i, "length", v.length, "m must be > 0");
     if (!(std::isfinite(v.width) && v.width > 0)) fail(i, "width", v.width, "m must be > 0");
-    if (v.left() < 0) {
+    if (on_road && v.left() < 0) {
       std::ostringstream limit;
       limit << "m: the footprint's left side x - width/2 = " << v.left()
             << " m is outside the road (must be >= 0)";
       fail(i, "x", v.x, limit.str());
     }
-    if (v.right() > d) {
+    if (on_road && v.right() > d) {
       std::ostringstream limit;
       limit << "m: the footprint's right side x + width/2 = " << v.right()
             << " m is outside the road (must be <= road width " << d << " m)";
@@ -50,6 +51,13 @@ void validate_scene(const TrafficScene& scene) {
       fail(i, "vehicle_class", v.vehicle_class, limit.str());
     }
   }
+}
+
+double off_road(const TrafficScene& scene) {
+  double out = 0;
+  for (const Vehicle& v : scene.vehicles)
+    out = std::max({out, -v.left(), v.right() - scene.road.width});
+  return out;
 }
 
 }  // namespace mast::dynamics::traffic

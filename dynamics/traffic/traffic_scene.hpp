@@ -40,7 +40,12 @@ struct TrafficScene {
 
 /// Throws std::invalid_argument naming the vehicle, the quantity, its value and the limit when
 /// the road width is not positive and finite, a coordinate or velocity is not finite, a length
-/// or width is not positive, or a footprint leaves the road (x - w/2 < 0 or x + w/2 > width).
-void validate_scene(const TrafficScene& scene);
+/// or width is not positive, or (when on_road) a footprint leaves the road (x - w/2 < 0 or
+/// x + w/2 > width). Inputs must be on the road; during a simulation the model (which tracks
+/// centres, 7.3.3) may push a footprint slightly over an edge, which is measured, not an error.
+void validate_scene(const TrafficScene& scene, bool on_road = true);
+
+/// How far the footprints reach beyond the road edges (m, 0 when all are on the road).
+double off_road(const TrafficScene& scene);
 
 }  // namespace mast::dynamics::traffic

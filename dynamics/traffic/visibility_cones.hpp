@@ -19,13 +19,16 @@
 // never sees itself; unmodelled drivers (M-bar) have no incoming edges, so their lists are
 // empty (8.1.1).
 //
-// cone_graphs finds candidates with a CGAL Kd-tree over the footprint centres: a box query of
-// the triangle's bounding box grown by the largest half-length and half-width (plus a margin
-// for rounding) returns every vehicle whose footprint can touch the cone, then the exact test
-// decides. Building costs O(n log n) for the tree plus one query per cone, O(log n + k) for k
+// cone_graphs finds candidates with an index over the footprint centres (sorted along the road,
+// or a CGAL Kd-tree): a box query of the triangle's bounding box grown by the largest
+// half-length and half-width (plus a margin for rounding) returns every vehicle whose
+// footprint can touch the cone, then the exact test decides. The test first runs a
+// separating-axis check in floating point with a margin far above its rounding error; only a
+// footprint within that margin of touching goes to CGAL, so the answer is always the exact
+// one. Building costs O(n log n) for the index plus one query per cone, O(log n + k) for k
 // candidates: with a finite range and bounded density, O(n log n) for all graphs. (An
 // unbounded range makes the cones reach the end of the road, and the graphs themselves have
-// O(n^2) edges.) cone_graphs_brute_force tests every pair with the same triangle and predicate.
+// O(n^2) edges.) cone_graphs_brute_force tests every pair with CGAL's predicate alone.
 #include <limits>
 #include <vector>
 
@@ -40,7 +43,8 @@ struct ConeOptions {
   double range_x = std::numeric_limits<double>::infinity();  // m, depth sideways, > 0
 };
 
-/// Per vehicle i: the ids of the vehicles inside its cones, ascending (empty for unmodelled i).
+/// Per vehicle i: the ids of the vehicles inside its cones (empty for unmodelled i); ascending
+/// from the brute force, in the index's order from cone_graphs (deterministic for a scene).
 struct ConeGraphs {
   std::vector<std::vector<int>> ahead, left, right;
 };
@@ -59,8 +63,18 @@ struct ConeTriangle {
 ConeTriangle cone_triangle(const TrafficScene& scene, int i, ConeSide side,
                            const ConeOptions& options, double farthest_front);
 
-/// Kd-tree candidates + exact test. Validates the scene and the options.
-ConeGraphs cone_graphs(const TrafficScene& scene, const ConeOptions& options);
+/// How cone_graphs finds candidates: centres sorted along the road (binary search, then a scan
+/// of the window: the road is a strip, so one sorted axis is the natural index), or a CGAL
+/// Kd-tree with a box query. Same answers (both are tested against the brute force); the sorted
+/// index is the faster one on roads (docs/benchmarks.md).
+enum class ConeSearch { sorted_y, kd_tree };
+
+/// Candidates + exact test. Validates the scene and the options.
+ConeGraphs cone_graphs(const TrafficScene& scene, const ConeOptions& options,
+                       ConeSearch search = ConeSearch::sorted_y);
+/// The same into `out`, reusing its lists' memory (for a simulation's rebuild at every step).
+void cone_graphs(const TrafficScene& scene, const ConeOptions& options, ConeSearch search,
+                 ConeGraphs& out);
 
 /// Every pair, same triangles and predicate: the reference for tests.
 ConeGraphs cone_graphs_brute_force(const TrafficScene& scene, const ConeOptions& options);

@@ -9,6 +9,7 @@
 #include <algorithm>
 #include <cmath>
 #include <iterator>
+#include <memory>
 #include <sstream>
 #include <stdexcept>
 #include <tuple>
@@ -44,6 +45,65 @@ double farthest_front(const TrafficScene& scene) {
   return f;
 }
 
+/// A cone prepared for the floating-point separating-axis test: its bounding box and its edges'
+/// outward normals (1-norm scaled) with their offsets.
+struct PreparedCone {
+  ConeTriangle c;
+  double xmin, xmax, ymin, ymax;
+  double nx[3], ny[3], offset[3];
+  int normals = 0;  // edges that are not axis-aligned (those are covered by the bounding box)
+  double eps;
+  bool degenerate = false;
+
+  PreparedCone(const ConeTriangle& t, double eps_) : c(t), eps(eps_) {
+    xmin = std::min({c.x[0], c.x[1], c.x[2]}), xmax = std::max({c.x[0], c.x[1], c.x[2]});
+    ymin = std::min({c.y[0], c.y[1], c.y[2]}), ymax = std::max({c.y[0], c.y[1], c.y[2]});
+    for (int e = 0; e < 3; ++e) {
+      const int f = (e + 1) % 3, g = (e + 2) % 3;
+      double x = c.y[f] - c.y[e], y = c.x[e] - c.x[f];  // a normal of edge e -> f
+      if (x * (c.x[g] - c.x[e]) + y * (c.y[g] - c.y[e]) > 0) x = -x, y = -y;  // away from g
+      const double norm = std::abs(x) + std::abs(y);
+      if (norm == 0) {
+        degenerate = true;
+        norm_zero();
+        return;
+      }
+      if (x == 0 || y == 0) continue;  // axis-aligned: the bounding-box test is this axis
+      nx[normals] = x / norm, ny[normals] = y / norm;
+      offset[normals] = nx[normals] * c.x[e] + ny[normals] * c.y[e];
+      ++normals;
+    }
+  }
+  void norm_zero() { for (int e = 0; e < 3; ++e) nx[e] = ny[e] = offset[e] = 0; }
+
+  /// Separating-axis test in floating point with a margin: +1 when the footprint certainly
+  /// meets the triangle, -1 when it certainly misses it, 0 when some axis is within eps of
+  /// touching (then CGAL's exact predicate decides). Two convex polygons are disjoint exactly
+  /// when one of their edge normals separates them; each margin below is a short sum of
+  /// products whose rounding error is far below eps (eps is relative to the coordinates'
+  /// size), so a +-1 answer is the exact one.
+  int quick(const Vehicle& v) const {
+    if (degenerate) return 0;
+    const double rx0 = v.left(), rx1 = v.right(), ry0 = v.rear(), ry1 = v.front();
+    double margin = std::min({xmax - rx0, rx1 - xmin, ymax - ry0, ry1 - ymin});
+    if (margin < -eps) return -1;
+    const double cx = (rx0 + rx1) / 2, cy = (ry0 + ry1) / 2, hx = (rx1 - rx0) / 2, hy = (ry1 - ry0) / 2;
+    for (int e = 0; e < normals; ++e) {
+      // Overlap along the normal: the triangle reaches offset, the footprint's nearest point
+      // is n.centre - (|nx| hx + |ny| hy).
+      const double m = offset[e] - (nx[e] * cx + ny[e] * cy - (std::abs(nx[e]) * hx + std::abs(ny[e]) * hy));
+      if (m < -eps) return -1;
+      margin = std::min(margin, m);
+    }
+    return margin > eps ? 1 : 0;
+  }
+};
+
+bool meets(const PreparedCone& p, const Vehicle& v) {
+  const int quick = p.quick(v);
+  return quick != 0 ? quick > 0 : CGAL::do_intersect(to_cgal(p.c), footprint(v));
+}
+
 constexpr ConeSide kSides[3] = {ConeSide::ahead, ConeSide::left, ConeSide::right};
 
 std::vector<int>& list_of(ConeGraphs& g, ConeSide side, int i) {
@@ -51,11 +111,17 @@ std::vector<int>& list_of(ConeGraphs& g, ConeSide side, int i) {
   return lists[static_cast<std::size_t>(i)];
 }
 
+/// n empty lists per cone, keeping the lists' capacity when g is reused.
+void reset(ConeGraphs& g, int n) {
+  for (auto* lists : {&g.ahead, &g.left, &g.right}) {
+    lists->resize(static_cast<std::size_t>(n));
+    for (auto& l : *lists) l.clear();
+  }
+}
+
 ConeGraphs empty_graphs(int n) {
   ConeGraphs g;
-  g.ahead.resize(static_cast<std::size_t>(n));
-  g.left.resize(static_cast<std::size_t>(n));
-  g.right.resize(static_cast<std::size_t>(n));
+  reset(g, n);
   return g;
 }
 
@@ -85,13 +151,15 @@ void validate_cone_options(const ConeOptions& o) {
   check_range("range_x", o.range_x);
 }
 
-ConeTriangle cone_triangle(const TrafficScene& scene, int i, ConeSide side,
-                           const ConeOptions& o, double farthest) {
+namespace {
+
+ConeTriangle triangle_of(const TrafficScene& scene, int i, ConeSide side, const ConeOptions& o,
+                         double farthest, double tan_y, double tan_x) {
   const Vehicle& v = scene.vehicles[static_cast<std::size_t>(i)];
   ConeTriangle c{};
   if (side == ConeSide::ahead) {
     const double depth = std::min(o.range_y, std::max(farthest - v.front(), 0.0) + 1.0);
-    const double half = depth * std::tan(o.aov_y / 2);
+    const double half = depth * tan_y;
     c.x[0] = v.x, c.y[0] = v.front();
     c.x[1] = v.x - half, c.y[1] = v.front() + depth;
     c.x[2] = v.x + half, c.y[2] = v.front() + depth;
@@ -100,7 +168,7 @@ ConeTriangle cone_triangle(const TrafficScene& scene, int i, ConeSide side,
     const double apex_x = left ? v.left() : v.right();
     const double to_edge = left ? apex_x : scene.road.width - apex_x;
     const double depth = std::min(o.range_x, std::max(to_edge, 0.0) + 1.0);
-    const double half = depth * std::tan(o.aov_x / 2);
+    const double half = depth * tan_x;
     const double far_x = left ? apex_x - depth : apex_x + depth;
     c.x[0] = apex_x, c.y[0] = v.y;
     // Counter-clockwise for both sides is not needed: CGAL's triangle predicates accept either.
@@ -110,8 +178,15 @@ ConeTriangle cone_triangle(const TrafficScene& scene, int i, ConeSide side,
   return c;
 }
 
+}  // namespace
+
+ConeTriangle cone_triangle(const TrafficScene& scene, int i, ConeSide side, const ConeOptions& o,
+                           double farthest) {
+  return triangle_of(scene, i, side, o, farthest, std::tan(o.aov_y / 2), std::tan(o.aov_x / 2));
+}
+
 ConeGraphs cone_graphs_brute_force(const TrafficScene& scene, const ConeOptions& o) {
-  validate_scene(scene);
+  validate_scene(scene, false);
   validate_cone_options(o);
   const int n = scene.size();
   ConeGraphs g = empty_graphs(n);
@@ -120,10 +195,11 @@ ConeGraphs cone_graphs_brute_force(const TrafficScene& scene, const ConeOptions&
   std::vector<Rectangle> rects;
   rects.reserve(static_cast<std::size_t>(n));
   for (const Vehicle& v : scene.vehicles) rects.push_back(footprint(v));
+  const double tan_y = std::tan(o.aov_y / 2), tan_x = std::tan(o.aov_x / 2);
   for (int i = 0; i < n; ++i) {
     if (!scene.vehicles[static_cast<std::size_t>(i)].modelled) continue;
     for (ConeSide side : kSides) {
-      const Triangle t = to_cgal(cone_triangle(scene, i, side, o, farthest));
+      const Triangle t = to_cgal(triangle_of(scene, i, side, o, farthest, tan_y, tan_x));
       std::vector<int>& out = list_of(g, side, i);
       for (int j = 0; j < n; ++j)
         if (j != i && CGAL::do_intersect(t, rects[static_cast<std::size_t>(j)])) out.push_back(j);
@@ -132,52 +208,80 @@ ConeGraphs cone_graphs_brute_force(const TrafficScene& scene, const ConeOptions&
   return g;
 }
 
-ConeGraphs cone_graphs(const TrafficScene& scene, const ConeOptions& o) {
-  validate_scene(scene);
+ConeGraphs cone_graphs(const TrafficScene& scene, const ConeOptions& o, ConeSearch search) {
+  ConeGraphs g;
+  cone_graphs(scene, o, search, g);
+  return g;
+}
+
+void cone_graphs(const TrafficScene& scene, const ConeOptions& o, ConeSearch search, ConeGraphs& g) {
+  validate_scene(scene, false);
   validate_cone_options(o);
   const int n = scene.size();
-  ConeGraphs g = empty_graphs(n);
-  if (n == 0) return g;
+  reset(g, n);
+  if (n == 0) return;
   const double farthest = farthest_front(scene);
-  std::vector<Rectangle> rects;
-  std::vector<PointAndId> centres;
-  rects.reserve(static_cast<std::size_t>(n));
-  centres.reserve(static_cast<std::size_t>(n));
+  const double tan_y = std::tan(o.aov_y / 2), tan_x = std::tan(o.aov_x / 2);
   double half_length = 0, half_width = 0, extent = scene.road.width;
-  for (int j = 0; j < n; ++j) {
-    const Vehicle& v = scene.vehicles[static_cast<std::size_t>(j)];
-    rects.push_back(footprint(v));
-    centres.emplace_back(Point(v.x, v.y), j);
+  for (const Vehicle& v : scene.vehicles) {
     half_length = std::max(half_length, v.length / 2);
     half_width = std::max(half_width, v.width / 2);
     extent = std::max(extent, std::abs(v.y) + v.length);
   }
-  Tree tree(centres.begin(), centres.end());
-  tree.build();
-  // A footprint touching the triangle has its centre within the triangle's bounding box grown
-  // by its half sizes; the margin covers the rounding of x +- w/2 and of the growth itself.
+  // Candidates: every vehicle whose centre lies in the triangle's bounding box grown by the
+  // largest half sizes (a footprint touching the triangle has its centre there); the margin
+  // covers the rounding of x +- w/2 and of the growth itself.
   const double margin = 1e-6 + 1e-12 * extent;
+
+  // sorted_y: centres sorted along the road, a box is a binary search and a scan.
+  std::vector<int> by_y;
+  std::vector<double> sorted_y, sorted_x;  // centres in by_y order, contiguous for the scan
+  std::unique_ptr<Tree> tree;
+  if (search == ConeSearch::sorted_y) {
+    std::vector<std::pair<double, int>> keyed(static_cast<std::size_t>(n));
+    for (int j = 0; j < n; ++j) keyed[static_cast<std::size_t>(j)] = {scene.vehicles[static_cast<std::size_t>(j)].y, j};
+    std::sort(keyed.begin(), keyed.end());
+    by_y.reserve(static_cast<std::size_t>(n));
+    for (const auto& kv : keyed) by_y.push_back(kv.second);
+    sorted_y.reserve(static_cast<std::size_t>(n));
+    sorted_x.reserve(static_cast<std::size_t>(n));
+    for (int j : by_y) {
+      sorted_y.push_back(scene.vehicles[static_cast<std::size_t>(j)].y);
+      sorted_x.push_back(scene.vehicles[static_cast<std::size_t>(j)].x);
+    }
+  } else {
+    std::vector<PointAndId> centres;
+    centres.reserve(static_cast<std::size_t>(n));
+    for (int j = 0; j < n; ++j)
+      centres.emplace_back(Point(scene.vehicles[static_cast<std::size_t>(j)].x, scene.vehicles[static_cast<std::size_t>(j)].y), j);
+    tree = std::make_unique<Tree>(centres.begin(), centres.end());
+    tree->build();
+  }
   std::vector<PointAndId> found;
   for (int i = 0; i < n; ++i) {
     if (!scene.vehicles[static_cast<std::size_t>(i)].modelled) continue;
     for (ConeSide side : kSides) {
-      const ConeTriangle c = cone_triangle(scene, i, side, o, farthest);
-      const double x0 = std::min({c.x[0], c.x[1], c.x[2]}) - half_width - margin;
-      const double x1 = std::max({c.x[0], c.x[1], c.x[2]}) + half_width + margin;
-      const double y0 = std::min({c.y[0], c.y[1], c.y[2]}) - half_length - margin;
-      const double y1 = std::max({c.y[0], c.y[1], c.y[2]}) + half_length + margin;
-      found.clear();
-      tree.search(std::back_inserter(found), Box(Point(x0, y0), Point(x1, y1)));
-      const Triangle t = to_cgal(c);
+      const ConeTriangle c = triangle_of(scene, i, side, o, farthest, tan_y, tan_x);
+      double size = extent;
+      for (int q = 0; q < 3; ++q) size = std::max({size, std::abs(c.x[q]), std::abs(c.y[q])});
+      const PreparedCone cone(c, 1e-10 * (1 + size));  // eps: see PreparedCone::quick
+      const double x0 = cone.xmin - half_width - margin, x1 = cone.xmax + half_width + margin;
+      const double y0 = cone.ymin - half_length - margin, y1 = cone.ymax + half_length + margin;
       std::vector<int>& out = list_of(g, side, i);
-      for (const PointAndId& p : found) {
-        const int j = std::get<1>(p);
-        if (j != i && CGAL::do_intersect(t, rects[static_cast<std::size_t>(j)])) out.push_back(j);
+      auto consider = [&](int j) {
+        if (j != i && meets(cone, scene.vehicles[static_cast<std::size_t>(j)])) out.push_back(j);
+      };
+      if (search == ConeSearch::sorted_y) {
+        auto k = static_cast<std::size_t>(std::lower_bound(sorted_y.begin(), sorted_y.end(), y0) - sorted_y.begin());
+        for (; k < sorted_y.size() && sorted_y[k] <= y1; ++k)
+          if (sorted_x[k] >= x0 && sorted_x[k] <= x1) consider(by_y[k]);
+      } else {
+        found.clear();
+        tree->search(std::back_inserter(found), Box(Point(x0, y0), Point(x1, y1)));
+        for (const PointAndId& p : found) consider(std::get<1>(p));
       }
-      std::sort(out.begin(), out.end());
     }
   }
-  return g;
 }
 
 }  // namespace mast::dynamics::traffic

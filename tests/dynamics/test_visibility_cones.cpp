@@ -1,4 +1,4 @@
-// Visibility cones (issue 7 item 2): the Kd-tree builder against the all-pairs builder on
+// Visibility cones (issue 7 item 2): the indexed builders (sorted, Kd-tree) against the all-pairs builder on
 // random scenarios, exact touching at a cone corner, and the validation of bad input.
 #include <gtest/gtest.h>
 
@@ -49,7 +49,7 @@ TrafficScene scenario(std::mt19937_64& rng, int index) {
 
 }  // namespace
 
-TEST(VisibilityCones, KdTreeGraphsEqualBruteForceOnRandomScenarios) {
+TEST(VisibilityCones, IndexedGraphsEqualBruteForceOnRandomScenarios) {
   // The issue asks for 1,000 scenarios; MAST_CONE_CASES may raise it.
   const int cases = std::max(1000, mast::testing::property_cases("MAST_CONE_CASES", 1000));
   std::mt19937_64 rng(7);
@@ -62,11 +62,15 @@ TEST(VisibilityCones, KdTreeGraphsEqualBruteForceOnRandomScenarios) {
     o.aov_x = (5 + unit(rng) * 170) * M_PI / 180;
     if (unit(rng) < 0.5) o.range_y = 5 + unit(rng) * 80;
     if (unit(rng) < 0.3) o.range_x = 0.5 + unit(rng) * 10;
-    const ConeGraphs fast = cone_graphs(s, o);
     const ConeGraphs brute = cone_graphs_brute_force(s, o);
-    ASSERT_EQ(fast.ahead, brute.ahead) << "scenario " << c;
-    ASSERT_EQ(fast.left, brute.left) << "scenario " << c;
-    ASSERT_EQ(fast.right, brute.right) << "scenario " << c;
+    for (ConeSearch search : {ConeSearch::sorted_y, ConeSearch::kd_tree}) {
+      ConeGraphs fast = cone_graphs(s, o, search);
+      for (auto* lists : {&fast.ahead, &fast.left, &fast.right})
+        for (auto& l : *lists) std::sort(l.begin(), l.end());  // the index's order is its own
+      ASSERT_EQ(fast.ahead, brute.ahead) << "scenario " << c;
+      ASSERT_EQ(fast.left, brute.left) << "scenario " << c;
+      ASSERT_EQ(fast.right, brute.right) << "scenario " << c;
+    }
     double farthest = -1e300;
     for (const Vehicle& v : s.vehicles) farthest = std::max(farthest, v.front());
     for (int i = 0; i < s.size(); ++i) {
@@ -100,11 +104,13 @@ TEST(VisibilityCones, FootprintTouchingTheConeCornerCountsAndOneUlpBeyondDoesNot
   ASSERT_EQ(other.rear(), c.y[2]);
   s.vehicles.push_back(other);
   EXPECT_EQ(cone_graphs(s, o).ahead[0], std::vector<int>{1});
+  EXPECT_EQ(cone_graphs(s, o, ConeSearch::kd_tree).ahead[0], std::vector<int>{1});
   EXPECT_EQ(cone_graphs_brute_force(s, o).ahead[0], std::vector<int>{1});
   // Shift it right by one ulp of its left side: now it misses the triangle.
   s.vehicles[1].x = std::nextafter(c.x[2], 1e9) + 1;
   ASSERT_GT(s.vehicles[1].left(), c.x[2]);
   EXPECT_TRUE(cone_graphs(s, o).ahead[0].empty());
+  EXPECT_TRUE(cone_graphs(s, o, ConeSearch::kd_tree).ahead[0].empty());
   EXPECT_TRUE(cone_graphs_brute_force(s, o).ahead[0].empty());
 }
 
@@ -126,13 +132,15 @@ TEST(VisibilityCones, AheadLeftAndRightSeeTheRightVehicles) {
   o.aov_y = 30 * M_PI / 180;
   o.aov_x = 60 * M_PI / 180;
   const ConeGraphs g = cone_graphs(s, o);
-  EXPECT_EQ(g.ahead[0], std::vector<int>{1});
+  EXPECT_EQ(g.ahead[0], std::vector<int>{1});  // single entries: order does not matter
   EXPECT_EQ(g.left[0], std::vector<int>{3});
   EXPECT_EQ(g.right[0], std::vector<int>{4});
   for (int seen : {0, 1})  // the one behind sees both ahead of it
     EXPECT_NE(std::find(g.ahead[2].begin(), g.ahead[2].end(), seen), g.ahead[2].end());
   o.aov_y = 120 * M_PI / 180;
-  EXPECT_EQ(cone_graphs(s, o).ahead[0], (std::vector<int>{1, 5}));
+  std::vector<int> wide = cone_graphs(s, o).ahead[0];
+  std::sort(wide.begin(), wide.end());
+  EXPECT_EQ(wide, (std::vector<int>{1, 5}));
 }
 
 TEST(VisibilityCones, BadInputFailsWithTheQuantityAndTheLimit) {
@@ -157,7 +165,9 @@ TEST(VisibilityCones, BadInputFailsWithTheQuantityAndTheLimit) {
             std::string::npos);
   s.vehicles[0].width = 1.8;
   s.vehicles[0].x = 11.5;
-  const std::string outside = mast::testing::error_of([&] { cone_graphs(s, o); });
+  // Inputs must be on the road (during a simulation the cones accept a footprint over an edge).
+  EXPECT_EQ(cone_graphs(s, o).ahead.size(), 1u);
+  const std::string outside = mast::testing::error_of([&] { validate_scene(s); });
   EXPECT_NE(outside.find("vehicle 0: x = 11.5"), std::string::npos) << outside;
   EXPECT_NE(outside.find("outside the road"), std::string::npos) << outside;
   s.road.width = 0;
