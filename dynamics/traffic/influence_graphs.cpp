@@ -12,17 +12,17 @@ namespace {
 using Lists = std::vector<std::vector<int>>;
 
 struct Layering {
-  std::vector<int> layer;  // per vehicle, -1 for unmodelled
-  std::vector<int> order;  // modelled vehicles in a topological order (sources first)
+  std::vector<int> layer;  // per vehicle
+  std::vector<int> order;  // every vehicle, in a topological order (sources first)
 };
 
 [[noreturn]] void cycle_error(const TrafficScene& scene, const Lists& in, const std::vector<int>& layer,
                               const char* graph) {
   for (int i = 0; i < scene.size(); ++i) {
-    if (!scene.vehicles[static_cast<std::size_t>(i)].modelled || layer[static_cast<std::size_t>(i)] >= 0) continue;
+    if (layer[static_cast<std::size_t>(i)] >= 0) continue;
     int j = -1;
     for (int c : in[static_cast<std::size_t>(i)])
-      if (scene.vehicles[static_cast<std::size_t>(c)].modelled && layer[static_cast<std::size_t>(c)] < 0) j = c;
+      if (layer[static_cast<std::size_t>(c)] < 0) j = c;
     const Vehicle& a = scene.vehicles[static_cast<std::size_t>(i)];
     std::ostringstream msg;
     msg << "influence graph " << graph << ": vehicles " << i << " (x = " << a.x << " m, y = " << a.y
@@ -32,9 +32,8 @@ struct Layering {
   throw std::logic_error("cycle_error: no vehicle left unlayered");
 }
 
-/// Longest-path layers of the modelled vehicles over `in` (in[i]: the vehicles i sees), the
-/// sources (pseudo-vehicle, unmodelled vehicles) being layer 0, so a vehicle that sees only
-/// sources, or nothing, is layer 1. A cone only reaches footprints whose edge facing the driver
+/// Longest-path layers of every vehicle over `in` (in[i]: the vehicles i sees), the
+/// pseudo-vehicle being layer 0, so a vehicle that sees only it, or nothing, is layer 1. A cone only reaches footprints whose edge facing the driver
 /// is at or beyond the driver's own (front for Y, left side for the left cones, right side for
 /// the right ones), so sorting by that edge (`key`, ascending) is a topological order unless two
 /// edges tie; then, and to report a cycle, Kahn's algorithm decides.
@@ -46,7 +45,7 @@ Layering longest_path_layers(const TrafficScene& scene, const Lists& in, Key key
   std::vector<std::pair<double, int>> keyed;
   keyed.reserve(static_cast<std::size_t>(n));
   for (int i = 0; i < n; ++i)
-    if (scene.vehicles[static_cast<std::size_t>(i)].modelled) keyed.emplace_back(key(scene.vehicles[static_cast<std::size_t>(i)]), i);
+    keyed.emplace_back(key(scene.vehicles[static_cast<std::size_t>(i)]), i);
   std::sort(keyed.begin(), keyed.end());
   out.order.reserve(keyed.size());
   for (const auto& kv : keyed) out.order.push_back(kv.second);
@@ -54,7 +53,6 @@ Layering longest_path_layers(const TrafficScene& scene, const Lists& in, Key key
   for (int i : out.order) {
     int best = 0;
     for (int j : in[static_cast<std::size_t>(i)]) {
-      if (!scene.vehicles[static_cast<std::size_t>(j)].modelled) continue;
       const int lj = out.layer[static_cast<std::size_t>(j)];
       if (lj < 0) {
         sorted_ok = false;
@@ -73,12 +71,9 @@ Layering longest_path_layers(const TrafficScene& scene, const Lists& in, Key key
   std::vector<int> pending(static_cast<std::size_t>(n), 0), best(static_cast<std::size_t>(n), 0);
   Lists next(static_cast<std::size_t>(n));
   for (int i = 0; i < n; ++i) {
-    if (!scene.vehicles[static_cast<std::size_t>(i)].modelled) continue;
     for (int j : in[static_cast<std::size_t>(i)]) {
-      if (scene.vehicles[static_cast<std::size_t>(j)].modelled) {
-        next[static_cast<std::size_t>(j)].push_back(i);
-        ++pending[static_cast<std::size_t>(i)];
-      }
+      next[static_cast<std::size_t>(j)].push_back(i);
+      ++pending[static_cast<std::size_t>(i)];
     }
     if (pending[static_cast<std::size_t>(i)] == 0) out.order.push_back(i);
   }
@@ -91,8 +86,7 @@ Layering longest_path_layers(const TrafficScene& scene, const Lists& in, Key key
     }
   }
   for (int i = 0; i < n; ++i)
-    if (scene.vehicles[static_cast<std::size_t>(i)].modelled && out.layer[static_cast<std::size_t>(i)] < 0)
-      cycle_error(scene, in, out.layer, graph);
+    if (out.layer[static_cast<std::size_t>(i)] < 0) cycle_error(scene, in, out.layer, graph);
   return out;
 }
 
@@ -115,8 +109,7 @@ void lateral_side(const TrafficScene& scene, const Lists& cone, int edge, std::v
     const int want = layer[static_cast<std::size_t>(i)] - 1;
     auto& side = out[static_cast<std::size_t>(i)];
     for (int j : cone[static_cast<std::size_t>(i)]) {
-      const Vehicle& b = scene.vehicles[static_cast<std::size_t>(j)];
-      if ((b.modelled ? layer[static_cast<std::size_t>(j)] : 0) == want) side.push_back({j, 1});
+      if (layer[static_cast<std::size_t>(j)] == want) side.push_back({j, 1});
     }
     if (want == 0) side.push_back({edge, 1});
     by_source(side);
@@ -185,7 +178,6 @@ void influence_graphs(const TrafficScene& scene, const ConeGraphs& cones,
   std::vector<char> leader_visible(static_cast<std::size_t>(n), 0);
   for (int i = 0; i < n; ++i) {
     const Vehicle& a = scene.vehicles[static_cast<std::size_t>(i)];
-    if (!a.modelled) continue;
     const double ahead_of_front = o.leader_y - a.front();
     leader_visible[static_cast<std::size_t>(i)] =
         ahead_of_front >= 0 && ahead_of_front <= cone_options.range_y;
@@ -199,9 +191,9 @@ void influence_graphs(const TrafficScene& scene, const ConeGraphs& cones,
   for (int i : y.order) {
     bool r = leader_visible[static_cast<std::size_t>(i)] != 0;
     for (int j : ahead[static_cast<std::size_t>(i)])
-      r = r || (scene.vehicles[static_cast<std::size_t>(j)].modelled && rooted[static_cast<std::size_t>(j)]);
+      r = r || rooted[static_cast<std::size_t>(j)];
     rooted[static_cast<std::size_t>(i)] = r;
-    if (!r && o.free_vehicles == FreeVehicles::error) {
+    if (!r && o.free_vehicles == FreeVehicles::error && scene.vehicles[static_cast<std::size_t>(i)].modelled) {
       const Vehicle& a = scene.vehicles[static_cast<std::size_t>(i)];
       std::ostringstream msg;
       msg << "influence graph Y: vehicle " << i << " (x = " << a.x << " m, y = " << a.y
@@ -220,9 +212,7 @@ void influence_graphs(const TrafficScene& scene, const ConeGraphs& cones,
     const int want = g.layer_y[static_cast<std::size_t>(i)] - 1;
     auto& list = g.y[static_cast<std::size_t>(i)];
     for (int j : ahead[static_cast<std::size_t>(i)]) {
-      const Vehicle& b = scene.vehicles[static_cast<std::size_t>(j)];
-      const int lj = b.modelled ? g.layer_y[static_cast<std::size_t>(j)] : 0;
-      if (lj == want) list.push_back({j, 1});
+      if (g.layer_y[static_cast<std::size_t>(j)] == want) list.push_back({j, 1});
     }
     if (want == 0 && leader_visible[static_cast<std::size_t>(i)]) list.push_back({kPseudoLeader, 1});
     g.free[static_cast<std::size_t>(i)] = list.empty();  // only under FreeVehicles::preferred_speed

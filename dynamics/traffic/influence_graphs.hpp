@@ -3,15 +3,16 @@
 // 7.1-7.2, 8.1; issue 7 item 3).
 //
 // Longitudinal (Y). Nodes: the pseudo-leader a_0^y (a line across the road at leader_y moving
-// at the preferred speed), the modelled vehicles, and the unmodelled vehicles (M-bar, no
-// incoming edges). Vehicle j influences modelled i when j is inside i's cone ahead; a_0^y does
-// when its line crosses that cone (leader_y - front_i in [0, depth]: always, for an unbounded
-// range). Unmodelled vehicles that have overtaken the pseudo-leader (y_j > leader_y) stop
-// influencing (8.2; the text's rule, not the inequality printed after it, which has the sign
-// reversed). Sources (a_0^y and M-bar) are layer 0; every modelled vehicle gets the longest
-// path length from them (step 3 of Algorithm 7.2.1, computed in topological order), and only
-// the tight edges are kept (step 4): the neighbours N_i are the vehicles of the leading layer
-// l(i) - 1 inside i's cone. The graph is acyclic because a vehicle only sees footprints whose
+// at the preferred speed) and the vehicles, modelled or not. Vehicle j is seen by i when j is
+// inside i's cone ahead; a_0^y is when its line crosses that cone (leader_y - front_i in
+// [0, depth]: always, for an unbounded range). Unmodelled vehicles that have overtaken the
+// pseudo-leader (y_j > leader_y) are not seen (8.2; the text's rule, not the inequality printed
+// after it, which has the sign reversed). a_0^y is layer 0; every vehicle gets the longest path
+// length from it (step 3 of Algorithm 7.2.1, computed in topological order), and only the tight
+// edges are kept (step 4): the neighbours N_i of a modelled vehicle are the vehicles of the
+// leading layer l(i) - 1 inside i's cone. Unmodelled vehicles (M-bar) have no incoming edges in
+// the dynamics (8.1.1), but they stand in the layering where their footprints are: a car behind
+// a truck follows the truck, not the car the truck follows. The graph is acyclic because a vehicle only sees footprints whose
 // front is at or ahead of its own (aov < 180 degrees, Remark 7); a cycle needs overlapping
 // footprints and is reported as an error.
 //
@@ -54,7 +55,8 @@ struct InfluenceOptions {
   double min_distance = 0.1;  // m, floor of the distance in the weights
 };
 
-/// Per vehicle (empty / -1 for unmodelled ones). Neighbour lists are sorted by `from`; the X
+/// Per vehicle (layers for every vehicle; neighbour lists empty for unmodelled ones). Neighbour
+/// lists are sorted by `from`; the X
 /// neighbours are kept per side (left: weights sum 1/2, right: 1/2).
 struct InfluenceGraphs {
   std::vector<int> layer_y, layer_left, layer_right;

@@ -16,8 +16,8 @@
 // Vehicle j is inside driver i's cone when j's footprint (closed rectangle) intersects the
 // closed triangle, decided by CGAL's exact predicates (Epick: filtered, exact fallback), so a
 // footprint that only touches a cone edge counts and rounding never flips an answer. A driver
-// never sees itself; unmodelled drivers (M-bar) have no incoming edges, so their lists are
-// empty (8.1.1).
+// never sees itself. Unmodelled drivers (M-bar) get cones too: they have no incoming edges in the
+// dynamics (8.1.1), but they take their place in the layering (influence_graphs.hpp).
 //
 // cone_graphs finds candidates with an index over the footprint centres (sorted along the road,
 // or a CGAL Kd-tree): a box query of the triangle's bounding box grown by the largest
@@ -43,7 +43,7 @@ struct ConeOptions {
   double range_x = std::numeric_limits<double>::infinity();  // m, depth sideways, > 0
 };
 
-/// Per vehicle i: the ids of the vehicles inside its cones (empty for unmodelled i); ascending
+/// Per vehicle i: the ids of the vehicles inside its cones; ascending
 /// from the brute force, in the index's order from cone_graphs (deterministic for a scene).
 struct ConeGraphs {
   std::vector<std::vector<int>> ahead, left, right;

@@ -197,7 +197,6 @@ ConeGraphs cone_graphs_brute_force(const TrafficScene& scene, const ConeOptions&
   for (const Vehicle& v : scene.vehicles) rects.push_back(footprint(v));
   const double tan_y = std::tan(o.aov_y / 2), tan_x = std::tan(o.aov_x / 2);
   for (int i = 0; i < n; ++i) {
-    if (!scene.vehicles[static_cast<std::size_t>(i)].modelled) continue;
     for (ConeSide side : kSides) {
       const Triangle t = to_cgal(triangle_of(scene, i, side, o, farthest, tan_y, tan_x));
       std::vector<int>& out = list_of(g, side, i);
@@ -259,7 +258,6 @@ void cone_graphs(const TrafficScene& scene, const ConeOptions& o, ConeSearch sea
   }
   std::vector<PointAndId> found;
   for (int i = 0; i < n; ++i) {
-    if (!scene.vehicles[static_cast<std::size_t>(i)].modelled) continue;
     for (ConeSide side : kSides) {
       const ConeTriangle c = triangle_of(scene, i, side, o, farthest, tan_y, tan_x);
       double size = extent;

@@ -6,6 +6,7 @@
 #include "experiments/quadrotor/sampling_limit_experiment.hpp"
 #include "experiments/runner/experiment.hpp"
 #include "experiments/time_optimal/grid_experiment.hpp"
+#include "experiments/traffic/traffic_kinds.hpp"
 
 namespace mast::experiments {
 
@@ -14,7 +15,7 @@ const std::vector<ExperimentKind>& experiment_kinds() {
       consensus_pair_kind(), consensus_formation_kind(), consensus_sampling_kind(), quadrotor_approximation_kind(),
       k_theta_identification_kind(), k_theta_tuning_kind(),
       quadrotor_sampling_limit_kind(), consensus_exchange_rate_kind(), consensus_static_graphs_kind(),
-      consensus_range_switching_kind()};
+      consensus_range_switching_kind(), traffic_lane_less_kind()};
   return kinds;
 }
 

@@ -44,11 +44,9 @@ Case random_case(int index, double unmodelled_share) {
   return c;
 }
 
-/// Longest path from a source (a_0^y or an unmodelled vehicle: length 0) to each modelled
-/// vehicle, by memoised recursion over the cone graph: an independent reference for the
-/// layers computed in topological order.
+/// Longest path from the pseudo-vehicle (length 0) to each vehicle, by memoised recursion over
+/// the cone graph: an independent reference for the layers computed in topological order.
 int longest_path(const Case& c, const std::vector<std::vector<int>>& cone, int i, std::vector<int>& memo) {
-  if (!c.scene.vehicles[i].modelled) return 0;
   if (memo[i] >= 0) return memo[i];
   int best = 0;
   for (int j : cone[i]) best = std::max(best, longest_path(c, cone, j, memo));
@@ -64,19 +62,18 @@ TEST(InfluenceGraphs, LayersAreLongestPathsAndEveryKeptEdgeIsTight) {
     const int n = c.scene.size();
     std::vector<int> memo(n, -1), memo_left(n, -1), memo_right(n, -1);
     for (int i = 0; i < n; ++i) {
+      ASSERT_EQ(c.graphs.layer_y[i], longest_path(c, c.cone.ahead, i, memo)) << "case " << k << " vehicle " << i;
+      ASSERT_EQ(c.graphs.layer_left[i], longest_path(c, c.cone.left, i, memo_left));
+      ASSERT_EQ(c.graphs.layer_right[i], longest_path(c, c.cone.right, i, memo_right));
       if (!c.scene.vehicles[i].modelled) {
         EXPECT_TRUE(c.graphs.y[i].empty());
         continue;
       }
-      ASSERT_EQ(c.graphs.layer_y[i], longest_path(c, c.cone.ahead, i, memo)) << "case " << k << " vehicle " << i;
-      ASSERT_EQ(c.graphs.layer_left[i], longest_path(c, c.cone.left, i, memo_left));
-      ASSERT_EQ(c.graphs.layer_right[i], longest_path(c, c.cone.right, i, memo_right));
       // Proper layering: every kept Y edge spans exactly one layer; a_0^y only feeds layer 1.
       ASSERT_FALSE(c.graphs.y[i].empty()) << "infinite range: a_0^y is always visible";
       double sum = 0;
       for (const Influence& e : c.graphs.y[i]) {
-        const int from_layer = e.from == kPseudoLeader ? 0
-                               : c.scene.vehicles[e.from].modelled ? c.graphs.layer_y[e.from] : 0;
+        const int from_layer = e.from == kPseudoLeader ? 0 : c.graphs.layer_y[e.from];
         EXPECT_EQ(from_layer, c.graphs.layer_y[i] - 1);
         EXPECT_GT(e.weight, 0);
         sum += e.weight;
@@ -179,23 +176,33 @@ TEST(InfluenceGraphs, AVehicleWithoutAPathFromThePseudoLeaderIsAnError) {
   EXPECT_EQ(ok.y[0][0].from, kPseudoLeader);
 }
 
-TEST(InfluenceGraphs, UnmodelledVehiclesAheadOfThePseudoLeaderStopInfluencing) {
+TEST(InfluenceGraphs, ACarFollowsTheUnmodelledTruckAheadUntilTheTruckOvertakesTheLeader) {
   TrafficScene s;
   s.road.width = 12;
-  Vehicle car, truck;
+  Vehicle car, truck, lead;
   car.x = 6, car.y = 0;
   truck.x = 6, truck.y = 30, truck.length = 10, truck.width = 2.5, truck.modelled = false;
-  s.vehicles = {car, truck};
+  lead.x = 7, lead.y = 60;  // modelled, ahead of the truck: the truck follows it (layer 2)
+  s.vehicles = {car, truck, lead};
   ConeOptions cones;
   InfluenceOptions o;
-  o.leader_y = 40;  // the truck is behind the pseudo-leader: it is a (layer-0) neighbour
+  o.leader_y = 70;
   InfluenceGraphs g = influence_graphs(s, cone_graphs(s, cones), cones, o);
-  ASSERT_EQ(g.y[0].size(), 2u);
-  EXPECT_EQ(g.y[0][0].from, kPseudoLeader);
-  EXPECT_EQ(g.y[0][1].from, 1);
-  EXPECT_NEAR(g.y[0][1].weight, 40.0 / 70.0, 1e-12);  // 1/30 against 1/40
-  EXPECT_NEAR(unmodelled_weight(g, {0})(0), 40.0 / 70.0, 1e-12);
-  o.leader_y = 25;  // the truck has overtaken it
+  EXPECT_EQ(g.layer_y[2], 1);
+  EXPECT_EQ(g.layer_y[1], 2);  // the truck stands in the layering
+  EXPECT_EQ(g.layer_y[0], 3);
+  ASSERT_EQ(g.y[0].size(), 1u);  // the car follows the truck, not the car the truck follows
+  EXPECT_EQ(g.y[0][0].from, 1);
+  EXPECT_TRUE(g.y[1].empty());  // no incoming edges into M-bar
+  EXPECT_NEAR(unmodelled_weight(g, {0, 2})(0), 1.0, 1e-12);
+  // Without the lead car the truck is layer 1 and the car sees the truck and a_0^y (both layer
+  // 1 and 0: the truck, one layer up, is the only tight edge).
+  s.vehicles = {car, truck};
+  o.leader_y = 40;
+  g = influence_graphs(s, cone_graphs(s, cones), cones, o);
+  ASSERT_EQ(g.y[0].size(), 1u);
+  EXPECT_EQ(g.y[0][0].from, 1);
+  o.leader_y = 25;  // the truck has overtaken the pseudo-leader: it stops influencing
   g = influence_graphs(s, cone_graphs(s, cones), cones, o);
   ASSERT_EQ(g.y[0].size(), 1u);
   EXPECT_EQ(g.y[0][0].from, kPseudoLeader);
