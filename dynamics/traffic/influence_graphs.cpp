@@ -1,4 +1,5 @@
 #include "dynamics/traffic/influence_graphs.hpp"
+#include "dynamics/traffic/sorted_order.hpp"
 
 #include <algorithm>
 #include <cmath>
@@ -38,17 +39,15 @@ struct Layering {
 /// the right ones), so sorting by that edge (`key`, ascending) is a topological order unless two
 /// edges tie; then, and to report a cycle, Kahn's algorithm decides.
 template <class Key>
-Layering longest_path_layers(const TrafficScene& scene, const Lists& in, Key key, const char* graph) {
+Layering longest_path_layers(const TrafficScene& scene, const Lists& in, Key key, const char* graph,
+                             std::vector<int>& cached_order) {
   const int n = scene.size();
   Layering out;
   out.layer.assign(static_cast<std::size_t>(n), -1);
-  std::vector<std::pair<double, int>> keyed;
-  keyed.reserve(static_cast<std::size_t>(n));
-  for (int i = 0; i < n; ++i)
-    keyed.emplace_back(key(scene.vehicles[static_cast<std::size_t>(i)]), i);
-  std::sort(keyed.begin(), keyed.end());
-  out.order.reserve(keyed.size());
-  for (const auto& kv : keyed) out.order.push_back(kv.second);
+  std::vector<double> keys(static_cast<std::size_t>(n));
+  for (int i = 0; i < n; ++i) keys[static_cast<std::size_t>(i)] = key(scene.vehicles[static_cast<std::size_t>(i)]);
+  sort_by_key(cached_order, keys);
+  out.order = cached_order;
   bool sorted_ok = true;
   for (int i : out.order) {
     int best = 0;
@@ -90,18 +89,23 @@ Layering longest_path_layers(const TrafficScene& scene, const Lists& in, Key key
   return out;
 }
 
+/// Sorts a neighbour list by `from`. Lists hold a handful of entries: insertion sort.
 void by_source(std::vector<Influence>& list) {
-  std::sort(list.begin(), list.end(),
-            [](const Influence& a, const Influence& b) { return a.from < b.from; });
+  for (std::size_t i = 1; i < list.size(); ++i) {
+    const Influence e = list[i];
+    std::size_t j = i;
+    for (; j > 0 && e.from < list[j - 1].from; --j) list[j] = list[j - 1];
+    list[j] = e;
+  }
 }
 
 /// One lateral side: layers from the road edge and the tight edges (weights set later).
 void lateral_side(const TrafficScene& scene, const Lists& cone, int edge, std::vector<int>& layer,
-                  std::vector<std::vector<Influence>>& out) {
+                  std::vector<std::vector<Influence>>& out, std::vector<int>& cached_order) {
   const int n = scene.size();
   layer = edge == kLeftEdge
-              ? longest_path_layers(scene, cone, [](const Vehicle& v) { return v.left(); }, "X (left cones)").layer
-              : longest_path_layers(scene, cone, [](const Vehicle& v) { return -v.right(); }, "X (right cones)").layer;
+              ? longest_path_layers(scene, cone, [](const Vehicle& v) { return v.left(); }, "X (left cones)", cached_order).layer
+              : longest_path_layers(scene, cone, [](const Vehicle& v) { return -v.right(); }, "X (right cones)", cached_order).layer;
   out.resize(static_cast<std::size_t>(n));
   for (auto& l : out) l.clear();
   for (int i = 0; i < n; ++i) {
@@ -182,7 +186,7 @@ void influence_graphs(const TrafficScene& scene, const ConeGraphs& cones,
     leader_visible[static_cast<std::size_t>(i)] =
         ahead_of_front >= 0 && ahead_of_front <= cone_options.range_y;
   }
-  Layering y = longest_path_layers(scene, ahead, [](const Vehicle& v) { return -v.front(); }, "Y");
+  Layering y = longest_path_layers(scene, ahead, [](const Vehicle& v) { return -v.front(); }, "Y", g.order_y);
   g.layer_y = std::move(y.layer);
 
   // Reachability from a_0^y: through a visible leader or a reachable modelled vehicle seen,
@@ -219,8 +223,8 @@ void influence_graphs(const TrafficScene& scene, const ConeGraphs& cones,
     by_source(list);
   }
 
-  lateral_side(scene, cones.left, kLeftEdge, g.layer_left, g.left);
-  lateral_side(scene, cones.right, kRightEdge, g.layer_right, g.right);
+  lateral_side(scene, cones.left, kLeftEdge, g.layer_left, g.left, g.order_left);
+  lateral_side(scene, cones.right, kRightEdge, g.layer_right, g.right, g.order_right);
   reweight(g, scene, o.leader_y, o.min_distance);
 }
 
@@ -240,7 +244,8 @@ void weigh(std::vector<Influence>& list, const Vehicle& a, const TrafficScene& s
       d = scene.road.width - a.x;
     } else {
       const Vehicle& b = scene.vehicles[static_cast<std::size_t>(e.from)];
-      d = std::hypot(a.x - b.x, a.y - b.y);
+      const double dx = a.x - b.x, dy = a.y - b.y;  // no overflow at road scales: sqrt, not hypot
+      d = std::sqrt(dx * dx + dy * dy);
     }
     e.weight = 1.0 / std::max(d, floor);
     sum += e.weight;

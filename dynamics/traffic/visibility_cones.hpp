@@ -47,6 +47,7 @@ struct ConeOptions {
 /// from the brute force, in the index's order from cone_graphs (deterministic for a scene).
 struct ConeGraphs {
   std::vector<std::vector<int>> ahead, left, right;
+  std::vector<int> search_order;  // workspace: the index's order, reused by the next build
 };
 
 /// Throws std::invalid_argument naming the key, value and limit for an angle outside (0, pi)

@@ -14,6 +14,7 @@
 #include <stdexcept>
 #include <tuple>
 
+#include "dynamics/traffic/sorted_order.hpp"
 #include "dynamics/traffic/visibility_cones.hpp"
 
 namespace mast::dynamics::traffic {
@@ -99,9 +100,14 @@ struct PreparedCone {
   }
 };
 
-bool meets(const PreparedCone& p, const Vehicle& v) {
+// Out of line: CGAL's predicate needs a large stack frame that the quick path should not pay.
+[[gnu::noinline]] bool exact_meets(const ConeTriangle& c, const Vehicle& v) {
+  return CGAL::do_intersect(to_cgal(c), footprint(v));
+}
+
+inline bool meets(const PreparedCone& p, const Vehicle& v) {
   const int quick = p.quick(v);
-  return quick != 0 ? quick > 0 : CGAL::do_intersect(to_cgal(p.c), footprint(v));
+  return quick != 0 ? quick > 0 : exact_meets(p.c, v);
 }
 
 constexpr ConeSide kSides[3] = {ConeSide::ahead, ConeSide::left, ConeSide::right};
@@ -237,11 +243,10 @@ void cone_graphs(const TrafficScene& scene, const ConeOptions& o, ConeSearch sea
   std::vector<double> sorted_y, sorted_x;  // centres in by_y order, contiguous for the scan
   std::unique_ptr<Tree> tree;
   if (search == ConeSearch::sorted_y) {
-    std::vector<std::pair<double, int>> keyed(static_cast<std::size_t>(n));
-    for (int j = 0; j < n; ++j) keyed[static_cast<std::size_t>(j)] = {scene.vehicles[static_cast<std::size_t>(j)].y, j};
-    std::sort(keyed.begin(), keyed.end());
-    by_y.reserve(static_cast<std::size_t>(n));
-    for (const auto& kv : keyed) by_y.push_back(kv.second);
+    std::vector<double> key(static_cast<std::size_t>(n));
+    for (int j = 0; j < n; ++j) key[static_cast<std::size_t>(j)] = scene.vehicles[static_cast<std::size_t>(j)].y;
+    sort_by_key(g.search_order, key);  // from the previous build's order when g is reused
+    by_y = g.search_order;
     sorted_y.reserve(static_cast<std::size_t>(n));
     sorted_x.reserve(static_cast<std::size_t>(n));
     for (int j : by_y) {
@@ -258,25 +263,42 @@ void cone_graphs(const TrafficScene& scene, const ConeOptions& o, ConeSearch sea
   }
   std::vector<PointAndId> found;
   for (int i = 0; i < n; ++i) {
-    for (ConeSide side : kSides) {
+    struct Query {
+      PreparedCone cone;
+      double x0, x1, y0, y1;
+      std::vector<int>* out;
+    };
+    auto query = [&](ConeSide side) {
       const ConeTriangle c = triangle_of(scene, i, side, o, farthest, tan_y, tan_x);
       double size = extent;
       for (int q = 0; q < 3; ++q) size = std::max({size, std::abs(c.x[q]), std::abs(c.y[q])});
       const PreparedCone cone(c, 1e-10 * (1 + size));  // eps: see PreparedCone::quick
-      const double x0 = cone.xmin - half_width - margin, x1 = cone.xmax + half_width + margin;
-      const double y0 = cone.ymin - half_length - margin, y1 = cone.ymax + half_length + margin;
-      std::vector<int>& out = list_of(g, side, i);
-      auto consider = [&](int j) {
-        if (j != i && meets(cone, scene.vehicles[static_cast<std::size_t>(j)])) out.push_back(j);
-      };
-      if (search == ConeSearch::sorted_y) {
-        auto k = static_cast<std::size_t>(std::lower_bound(sorted_y.begin(), sorted_y.end(), y0) - sorted_y.begin());
-        for (; k < sorted_y.size() && sorted_y[k] <= y1; ++k)
-          if (sorted_x[k] >= x0 && sorted_x[k] <= x1) consider(by_y[k]);
-      } else {
+      return Query{cone, cone.xmin - half_width - margin, cone.xmax + half_width + margin,
+                   cone.ymin - half_length - margin, cone.ymax + half_length + margin, &list_of(g, side, i)};
+    };
+    const Query queries[3] = {query(ConeSide::ahead), query(ConeSide::left), query(ConeSide::right)};
+    if (search == ConeSearch::sorted_y) {
+      // One scan of the window that covers the three boxes.
+      const double y0 = std::min({queries[0].y0, queries[1].y0, queries[2].y0});
+      const double y1 = std::max({queries[0].y1, queries[1].y1, queries[2].y1});
+      auto k = static_cast<std::size_t>(std::lower_bound(sorted_y.begin(), sorted_y.end(), y0) - sorted_y.begin());
+      for (; k < sorted_y.size() && sorted_y[k] <= y1; ++k) {
+        const int j = by_y[k];
+        if (j == i) continue;
+        const double xj = sorted_x[k], yj = sorted_y[k];
+        for (const Query& q : queries)
+          if (yj >= q.y0 && yj <= q.y1 && xj >= q.x0 && xj <= q.x1 &&
+              meets(q.cone, scene.vehicles[static_cast<std::size_t>(j)]))
+            q.out->push_back(j);
+      }
+    } else {
+      for (const Query& q : queries) {
         found.clear();
-        tree->search(std::back_inserter(found), Box(Point(x0, y0), Point(x1, y1)));
-        for (const PointAndId& p : found) consider(std::get<1>(p));
+        tree->search(std::back_inserter(found), Box(Point(q.x0, q.y0), Point(q.x1, q.y1)));
+        for (const PointAndId& p : found) {
+          const int j = std::get<1>(p);
+          if (j != i && meets(q.cone, scene.vehicles[static_cast<std::size_t>(j)])) q.out->push_back(j);
+        }
       }
     }
   }
