@@ -76,8 +76,9 @@ LyapunovModeBound bound_of_blocks(const std::vector<Eigen::MatrixXd>& blocks, co
       m.p.push_back(std::move(d.p));
     }
     m.dwell_time = m.alpha / m.chi;
-    if (m.dwell_time < best.dwell_time) best = std::move(m);
-    return best.dwell_time;
+    const double value = m.dwell_time;  // the search follows this point's value
+    if (value < best.dwell_time) best = std::move(m);
+    return value;
   };
   // Golden section on u = chi / -a in (0, 1); every evaluated point is itself a valid bound, so
   // the best one is kept even if alpha / chi is not unimodal.
