@@ -1,0 +1,38 @@
+#!/usr/bin/env bash
+# The lane-less scale case side by side on this machine (issue 7 item 7): mast's simulator
+# (LaneLessScaleCase in tests/benchmarks/bench_traffic.cpp) and SUMO's sublane model
+# (scripts/bench/sumo_scale_case.py): a straight one-way road 20 km x 12 m, 10,000 vehicles
+# (70 % cars 4.5 m x 1.8 m, 30 % motorcycles 2.0 m x 0.8 m), 60 s at 10 Hz. Both run one after
+# the other, unniced, single-threaded; prints both vehicle-updates per second and their ratio.
+#
+# usage: bash scripts/bench/traffic_vs_sumo.sh [BUILD_DIR]     (default: build)
+# Installs Debian's sumo (1.15) when it is missing; builds mast_bench when it is missing.
+set -euo pipefail
+root="$(cd "$(dirname "${BASH_SOURCE[0]}")/../.." && pwd)"
+build="${1:-$root/build}"
+if ! command -v sumo >/dev/null 2>&1 || ! command -v netconvert >/dev/null 2>&1; then
+  SUDO=""
+  if [ "$(id -u)" -ne 0 ]; then SUDO="sudo"; fi
+  $SUDO apt-get update -qq
+  DEBIAN_FRONTEND=noninteractive $SUDO apt-get install -y -qq --no-install-recommends sumo
+fi
+if [ ! -x "$build/tests/benchmarks/mast_bench" ]; then
+  bash "$root/scripts/build.sh" "$build" -DMAST_BUILD_TESTS=ON -DMAST_BUILD_BENCHMARKS=ON
+fi
+work="$(mktemp -d)"
+trap 'rm -rf "$work"' EXIT
+
+echo "== mast: LaneLessScaleCase"
+"$build/tests/benchmarks/mast_bench" --benchmark_filter='LaneLessScaleCase' \
+  --benchmark_format=json > "$work/mast.json"
+mast_ups=$(/usr/bin/python3 -c "import json,sys; b=json.load(open(sys.argv[1]))['benchmarks'][0]; print(b['vehicle_updates_per_s'])" "$work/mast.json")
+mast_s=$(/usr/bin/python3 -c "import json,sys; b=json.load(open(sys.argv[1]))['benchmarks'][0]; print(b['real_time'])" "$work/mast.json")
+echo "mast: ${mast_s} s, ${mast_ups} vehicle-updates/s"
+
+echo "== SUMO: sublane model (SL2015, lateral resolution 0.8 m), 100 m edges"
+NICE="" bash "$root/scripts/bench/run_sumo_scale_case.sh" "$work/sumo" > "$work/sumo.log" 2>&1 || {
+  cat "$work/sumo.log"; exit 1; }
+line=$(grep '^sumo_result' "$work/sumo.log")
+echo "$line"
+sumo_ups=$(echo "$line" | sed -n 's/.*updates_per_s=\([0-9.]*\).*/\1/p')
+/usr/bin/python3 -c "import sys; m, s = float(sys.argv[1]), float(sys.argv[2]); print(f'ratio mast / SUMO = {m / s:.1f} (mast {m:.0f}, SUMO {s:.0f} vehicle-updates/s)')" "$mast_ups" "$sumo_ups"
