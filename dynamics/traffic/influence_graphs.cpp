@@ -235,19 +235,8 @@ void weigh(std::vector<Influence>& list, const Vehicle& a, const TrafficScene& s
            double leader_y, double floor, double total) {
   double sum = 0;
   for (Influence& e : list) {
-    double d = 0;
-    if (e.from == kPseudoLeader) {
-      d = leader_y - a.y;
-    } else if (e.from == kLeftEdge) {
-      d = a.x;
-    } else if (e.from == kRightEdge) {
-      d = scene.road.width - a.x;
-    } else {
-      const Vehicle& b = scene.vehicles[static_cast<std::size_t>(e.from)];
-      const double dx = a.x - b.x, dy = a.y - b.y;  // no overflow at road scales: sqrt, not hypot
-      d = std::sqrt(dx * dx + dy * dy);
-    }
-    e.weight = 1.0 / std::max(d, floor);
+    const Vehicle* b = e.from >= 0 ? &scene.vehicles[static_cast<std::size_t>(e.from)] : &a;
+    e.weight = 1.0 / edge_distance(e.from, a.x, a.y, b->x, b->y, leader_y, scene.road.width, floor);
     sum += e.weight;
   }
   for (Influence& e : list) e.weight *= total / sum;

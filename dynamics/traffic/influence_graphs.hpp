@@ -30,6 +30,7 @@
 // the leader's line along Y; to a road edge along X), at least min_distance, normalised per
 // vehicle (Y: sum 1; X: sum 1/2 per side).
 #include <Eigen/SparseCore>
+#include <cmath>
 #include <vector>
 
 #include "dynamics/traffic/traffic_scene.hpp"
@@ -40,6 +41,31 @@ namespace mast::dynamics::traffic {
 inline constexpr int kPseudoLeader = -1;  // a_0^y
 inline constexpr int kLeftEdge = -2;      // a_0^x, x = 0
 inline constexpr int kRightEdge = -3;     // a_{n+1}^x, x = road width
+
+/// Which of a vehicle's neighbour lists an edge belongs to.
+enum class EdgeList { y, left, right };
+
+/// Distance in the weights from vehicle (ax, ay) to the source of an edge: to the pseudo-leader's
+/// line along Y, to a road edge along X, centre to centre for a vehicle at (bx, by); at least
+/// `floor`. (bx, by are ignored for the pseudo-leader and the edges.) Templated so the identification can differentiate weights through positions.
+template <class Scalar, class Other, class Leader>
+Scalar edge_distance(int from, const Scalar& ax, const Scalar& ay, const Other& bx,
+                     const Other& by, const Leader& leader_y, double road_width, double floor) {
+  using std::sqrt;
+  Scalar d;
+  if (from == kPseudoLeader) {
+    d = leader_y - ay;
+  } else if (from == kLeftEdge) {
+    d = ax;
+  } else if (from == kRightEdge) {
+    d = road_width - ax;
+  } else {
+    const Scalar dx = ax - bx, dy = ay - by;  // road scales: sqrt, not hypot
+    d = sqrt(dx * dx + dy * dy);
+  }
+  if (!(d > floor)) d = ax * 0.0 + floor;  // a constant with ax's derivative size (AD)
+  return d;
+}
 
 struct Influence {
   int from = 0;       // vehicle id, or kPseudoLeader / kLeftEdge / kRightEdge

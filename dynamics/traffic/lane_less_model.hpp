@@ -35,6 +35,9 @@ struct LaneLessGains {
   Scalar b_x = 1.5;    // 1/s, lateral relative-speed gain
   Scalar m = 0;        // 1/s, slow-down per unit |v_x| of (7.5)
   Scalar v_y0 = 10;    // m/s, preferred speed (velocity of a_0^y)
+  // m/s, eps of the smooth |v_x| ~ sqrt(v_x^2 + eps^2) - eps in the m term; 0 is the exact |v_x|
+  // of (7.5). Gradient-based identification needs eps > 0: the kink of |v_x| at 0 stalls it.
+  double vx_smoothing = 0;
 };
 
 /// Where the current state of every vehicle id lives: row_of[id] >= 0 is its index r in the
@@ -47,11 +50,20 @@ struct LaneLessFrame {
   double road_width = 12;
 };
 
+/// The weight w_ij the graph stores (the simulation's weights).
+struct StoredWeight {
+  double operator()(EdgeList, int /*i*/, std::size_t /*k*/, const Influence& e) const {
+    return e.weight;
+  }
+};
+
 /// ds = f(s) for the modelled vehicles, with the pseudo-leader at leader_y; ds must have the
-/// size of s (no allocation, for the simulation's stages).
-template <class Scalar, class State, class Out>
+/// size of s (no allocation, for the simulation's stages). `weight(list, i, k, e)` gives the
+/// weight of the k-th edge e of vehicle i's list: the stored one, or one that depends on
+/// parameters (the identification's weight exponent) as a Scalar.
+template <class Scalar, class State, class Out, class Weight = StoredWeight>
 void lane_less_rhs_into(const LaneLessFrame& f, const LaneLessGains<Scalar>& p,
-                        const Scalar& leader_y, const State& s, Out& ds) {
+                        const Scalar& leader_y, const State& s, Out& ds, Weight weight = {}) {
   using std::abs;
   const std::vector<int>& modelled = *f.modelled;
   const auto k = static_cast<Eigen::Index>(modelled.size());
@@ -61,19 +73,23 @@ void lane_less_rhs_into(const LaneLessFrame& f, const LaneLessGains<Scalar>& p,
     ds(4 * r) = vx;
     ds(4 * r + 1) = vy;
     Scalar ax(0), ay(0);
-    for (const auto* side : {&f.graphs->left, &f.graphs->right})
-    for (const Influence& e : (*side)[static_cast<std::size_t>(id)]) {
-      if (e.from == kLeftEdge) {
-        ax += e.weight * (p.k_x * (Scalar(0) - x) - p.b_x * vx);
-      } else if (e.from == kRightEdge) {
-        ax += e.weight * (p.k_x * (Scalar(f.road_width) - x) - p.b_x * vx);
-      } else {
-        const int row = (*f.row_of)[static_cast<std::size_t>(e.from)];
-        if (row >= 0) {
-          ax += e.weight * (p.k_x * (s(4 * row) - x) + p.b_x * (s(4 * row + 2) - vx));
+    for (const EdgeList list : {EdgeList::left, EdgeList::right}) {
+      const auto& edges = (list == EdgeList::left ? f.graphs->left : f.graphs->right)[static_cast<std::size_t>(id)];
+      for (std::size_t q = 0; q < edges.size(); ++q) {
+        const Influence& e = edges[q];
+        const auto& w = weight(list, id, q, e);
+        if (e.from == kLeftEdge) {
+          ax += w * (p.k_x * (Scalar(0) - x) - p.b_x * vx);
+        } else if (e.from == kRightEdge) {
+          ax += w * (p.k_x * (Scalar(f.road_width) - x) - p.b_x * vx);
         } else {
-          const Vehicle& o = (*f.others)[static_cast<std::size_t>(e.from)];
-          ax += e.weight * (p.k_x * (o.x - x) + p.b_x * (o.vx - vx));
+          const int row = (*f.row_of)[static_cast<std::size_t>(e.from)];
+          if (row >= 0) {
+            ax += w * (p.k_x * (s(4 * row) - x) + p.b_x * (s(4 * row + 2) - vx));
+          } else {
+            const Vehicle& o = (*f.others)[static_cast<std::size_t>(e.from)];
+            ax += w * (p.k_x * (o.x - x) + p.b_x * (o.vx - vx));
+          }
         }
       }
     }
@@ -81,22 +97,29 @@ void lane_less_rhs_into(const LaneLessFrame& f, const LaneLessGains<Scalar>& p,
     if (ny.empty()) {  // free vehicle: the preferred speed only
       ay = p.b_y * (p.v_y0 - vy);
     } else {
-      for (const Influence& e : ny) {
+      for (std::size_t q = 0; q < ny.size(); ++q) {
+        const Influence& e = ny[q];
+        const auto& w = weight(EdgeList::y, id, q, e);
         if (e.from == kPseudoLeader) {
-          ay += e.weight * (p.k_y * (leader_y - y) + p.b_y * (p.v_y0 - vy));
+          ay += w * (p.k_y * (leader_y - y) + p.b_y * (p.v_y0 - vy));
         } else {
           const int row = (*f.row_of)[static_cast<std::size_t>(e.from)];
           if (row >= 0) {
-            ay += e.weight * (p.k_y * (s(4 * row + 1) - y) + p.b_y * (s(4 * row + 3) - vy));
+            ay += w * (p.k_y * (s(4 * row + 1) - y) + p.b_y * (s(4 * row + 3) - vy));
           } else {
             const Vehicle& o = (*f.others)[static_cast<std::size_t>(e.from)];
-            ay += e.weight * (p.k_y * (o.y - y) + p.b_y * (o.vy - vy));
+            ay += w * (p.k_y * (o.y - y) + p.b_y * (o.vy - vy));
           }
         }
       }
       ay -= p.k_y * (p.g_y + p.k_tilde * vy);
     }
-    ay -= p.m * abs(vx);
+    if (p.vx_smoothing > 0) {
+      using std::sqrt;
+      ay -= p.m * (sqrt(vx * vx + p.vx_smoothing * p.vx_smoothing) - p.vx_smoothing);
+    } else {
+      ay -= p.m * abs(vx);
+    }
     ds(4 * r + 2) = ax;
     ds(4 * r + 3) = ay;
   }

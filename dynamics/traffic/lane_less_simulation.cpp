@@ -41,23 +41,6 @@ void validate(const TrafficScene& scene, const std::vector<UnmodelledTrack>& tra
   }
 }
 
-/// Position and velocity of an unmodelled vehicle at time t from its track.
-void track_state(const UnmodelledTrack& tr, double t, Vehicle& v) {
-  const auto& T = tr.t;
-  if (T.size() == 1) {
-    v.x = tr.x[0], v.y = tr.y[0], v.vx = 0, v.vy = 0;
-    return;
-  }
-  std::size_t k = static_cast<std::size_t>(std::upper_bound(T.begin(), T.end(), t) - T.begin());
-  k = std::clamp<std::size_t>(k, 1, T.size() - 1);
-  const double h = T[k] - T[k - 1];
-  v.vx = (tr.x[k] - tr.x[k - 1]) / h;
-  v.vy = (tr.y[k] - tr.y[k - 1]) / h;
-  const double s = t - T[k - 1];  // beyond either end: the end segment's velocity
-  v.x = tr.x[k - 1] + v.vx * s;
-  v.y = tr.y[k - 1] + v.vy * s;
-}
-
 struct Environment {
   std::vector<Vehicle> now;                  // every vehicle; unmodelled entries are moved
   std::vector<const UnmodelledTrack*> track;  // by id
@@ -77,6 +60,22 @@ struct Environment {
 };
 
 }  // namespace
+
+void track_state(const UnmodelledTrack& tr, double t, Vehicle& v) {
+  const auto& T = tr.t;
+  if (T.size() == 1) {
+    v.x = tr.x[0], v.y = tr.y[0], v.vx = 0, v.vy = 0;
+    return;
+  }
+  std::size_t k = static_cast<std::size_t>(std::upper_bound(T.begin(), T.end(), t) - T.begin());
+  k = std::clamp<std::size_t>(k, 1, T.size() - 1);
+  const double h = T[k] - T[k - 1];
+  v.vx = (tr.x[k] - tr.x[k - 1]) / h;
+  v.vy = (tr.y[k] - tr.y[k - 1]) / h;
+  const double s = t - T[k - 1];  // beyond either end: the end segment's velocity
+  v.x = tr.x[k - 1] + v.vx * s;
+  v.y = tr.y[k - 1] + v.vy * s;
+}
 
 LaneLessTrace simulate_lane_less(const TrafficScene& scene,
                                  const std::vector<UnmodelledTrack>& tracks,

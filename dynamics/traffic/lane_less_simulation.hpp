@@ -30,6 +30,10 @@ struct UnmodelledTrack {
   std::vector<double> t, x, y;     // s, m, m; t strictly increasing, at least one sample
 };
 
+/// Position and velocity of an unmodelled vehicle at time t from its track (linear between
+/// samples, the end segment's velocity beyond either end, at rest for a single sample).
+void track_state(const UnmodelledTrack& track, double t, Vehicle& v);
+
 struct LaneLessOptions {
   ConeOptions cones;
   FreeVehicles free_vehicles = FreeVehicles::error;

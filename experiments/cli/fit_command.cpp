@@ -51,6 +51,9 @@ CLI::App* add_fit_command(CLI::App& app, FitArgs& args) {
   return kt;
 }
 
+CLI::App* fit_parent(CLI::App& app) { return app.get_subcommand("fit");
+}
+
 int run_fit_command(const FitArgs& args) {
   fitting::FlightLog log;
   try {

@@ -16,6 +16,8 @@ struct FitArgs {
 };
 
 CLI::App* add_fit_command(CLI::App& app, FitArgs& args);
+/// The `fit` subcommand added by add_fit_command, for its other subcommands.
+CLI::App* fit_parent(CLI::App& app);
 /// Exit code: 0 every fit solved, 1 a solve failed, 2 bad input (the message names file:line).
 int run_fit_command(const FitArgs& args);
 

@@ -4,6 +4,7 @@
 
 #include "experiments/cli/certify_command.hpp"
 #include "experiments/cli/fit_command.hpp"
+#include "experiments/cli/fit_traffic_command.hpp"
 #include "experiments/cli/mintime_command.hpp"
 #include "experiments/config/config_error.hpp"
 #include "experiments/results/provenance.hpp"
@@ -37,6 +38,8 @@ int main(int argc, char** argv) {
 
   ex::FitArgs fit_args;
   auto* fit_ktheta = ex::add_fit_command(app, fit_args);
+  ex::FitTrafficArgs fit_traffic_args;
+  auto* fit_traffic = ex::add_fit_traffic_command(*ex::fit_parent(app), fit_traffic_args);
 
   ex::CertifyArgs certify_args;
   auto* certify = ex::add_certify_command(app, certify_args);
@@ -77,6 +80,7 @@ int main(int argc, char** argv) {
     }
     if (*mintime) return ex::run_mintime_command(mintime_args);
     if (*fit_ktheta) return ex::run_fit_command(fit_args);
+    if (*fit_traffic) return ex::run_fit_traffic_command(fit_traffic_args);
     if (*certify) return ex::run_certify_command(certify_args);
     std::cout << app.help();
     return 0;

@@ -204,6 +204,22 @@ std::string ConfigTable::choice_or(const std::string& key, const std::string& fa
   return has(key) ? choice(key, allowed) : fallback;
 }
 
+std::vector<std::string> ConfigTable::strings(const std::string& key, std::size_t min_size) const {
+  const toml::node& node = require(key);
+  auto arr = node.as_array();
+  if (!arr) fail(key, "is " + type_name(node) + ", expected an array of strings");
+  if (arr->size() < min_size)
+    fail(key, "has " + std::to_string(arr->size()) + " elements, expected at least " + std::to_string(min_size));
+  std::vector<std::string> out;
+  for (std::size_t i = 0; i < arr->size(); ++i) {
+    const toml::node& el = *arr->get(i);
+    auto str = el.as_string();
+    if (!str) fail(key, "has element " + std::to_string(i) + " that is " + type_name(el) + ", expected a string");
+    out.push_back(str->get());
+  }
+  return out;
+}
+
 std::vector<double> ConfigTable::numbers(const std::string& key, const Range& range,
                                          std::size_t min_size, std::size_t max_size) const {
   const toml::node& node = require(key);

@@ -49,6 +49,9 @@ class ConfigTable {
   std::vector<double> numbers(const std::string& key, const Range& range, std::size_t min_size = 0,
                               std::size_t max_size = static_cast<std::size_t>(-1)) const;
 
+  /// An array of strings with at least min_size elements.
+  std::vector<std::string> strings(const std::string& key, std::size_t min_size = 0) const;
+
   /// A rectangular matrix given by rows, [[a, b], [c, d]]: every row an array of numbers of the
   /// same length (>= 1), every element finite. The message of a failure names the row.
   std::vector<std::vector<double>> matrix(const std::string& key) const;

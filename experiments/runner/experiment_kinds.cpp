@@ -7,6 +7,7 @@
 #include "experiments/runner/experiment.hpp"
 #include "experiments/time_optimal/grid_experiment.hpp"
 #include "experiments/traffic/traffic_kinds.hpp"
+#include "experiments/traffic_fit/traffic_fit_kinds.hpp"
 
 namespace mast::experiments {
 
@@ -15,7 +16,8 @@ const std::vector<ExperimentKind>& experiment_kinds() {
       consensus_pair_kind(), consensus_formation_kind(), consensus_sampling_kind(), quadrotor_approximation_kind(),
       k_theta_identification_kind(), k_theta_tuning_kind(),
       quadrotor_sampling_limit_kind(), consensus_exchange_rate_kind(), consensus_static_graphs_kind(),
-      consensus_range_switching_kind(), traffic_lane_less_kind()};
+      consensus_range_switching_kind(), traffic_lane_less_kind(), traffic_fit_kind(),
+      traffic_identifiability_kind()};
   return kinds;
 }
 

@@ -76,6 +76,7 @@ TrafficConfig read_traffic_config(const ConfigTable& root) {
   g.b_x = model.number("b_x", Range::positive());
   g.m = model.number_or("m_per_s", 0.0, Range::non_negative());
   g.v_y0 = model.number("v_y0_mps", Range::any());
+  g.vx_smoothing = model.number_or("vx_smoothing_mps", 0.0, Range::non_negative());
   o.leader_y0 = model.number_or("leader_y0_m", std::numeric_limits<double>::quiet_NaN(), Range::any());
   o.free_vehicles = model.choice_or("free_vehicles", "error", {"error", "preferred_speed"}) == "error"
                         ? tr::FreeVehicles::error

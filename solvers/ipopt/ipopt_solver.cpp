@@ -34,14 +34,19 @@ class ProblemTnlp final : public Ipopt::TNLP {
       : problem_(problem),
         options_(options),
         structure_(problem.jacobian_structure()),
+        exact_hessian_(problem.has_cost_hessian()),
         start_(std::chrono::steady_clock::now()) {}
+
+  bool exact_hessian() const { return exact_hessian_; }
 
   bool get_nlp_info(Index& n, Index& m, Index& nnz_jac_g, Index& nnz_h_lag,
                     IndexStyleEnum& index_style) override {
     n = problem_.num_variables();
     m = problem_.num_constraints();
     nnz_jac_g = static_cast<Index>(structure_.size());
-    nnz_h_lag = 0;  // limited-memory Hessian approximation
+    // The cost's own Hessian model (dense lower triangle) when it offers one, else Ipopt's
+    // limited-memory approximation.
+    nnz_h_lag = exact_hessian_ ? n * (n + 1) / 2 : 0;
     index_style = C_STYLE;
     return true;
   }
@@ -102,6 +107,24 @@ class ProblemTnlp final : public Ipopt::TNLP {
     });
   }
 
+  bool eval_h(Index n, const Number* x, bool, Number obj_factor, Index, const Number*, bool,
+              Index nele_hess, Index* i_row, Index* j_col, Number* values) override {
+    if (!exact_hessian_) return false;
+    return guarded([&] {
+      Index e = 0;
+      if (values == nullptr) {
+        for (Index i = 0; i < n; ++i)
+          for (Index j = 0; j <= i; ++j, ++e) i_row[e] = i, j_col[e] = j;
+      } else {
+        Eigen::MatrixXd h(n, n);
+        problem_.cost_hessian(Eigen::Map<const Eigen::VectorXd>(x, n), h);
+        for (Index i = 0; i < n; ++i)
+          for (Index j = 0; j <= i; ++j, ++e) values[e] = obj_factor * h(i, j);
+      }
+      (void)nele_hess;
+    });
+  }
+
   bool intermediate_callback(Ipopt::AlgorithmMode, Index iter, Number, Number, Number, Number,
                              Number, Number, Number, Number, Index, const Ipopt::IpoptData*,
                              Ipopt::IpoptCalculatedQuantities*) override {
@@ -148,6 +171,7 @@ class ProblemTnlp final : public Ipopt::TNLP {
   const Problem& problem_;
   const SolverOptions& options_;
   const std::vector<Nonzero> structure_;
+  const bool exact_hessian_;
   const std::chrono::steady_clock::time_point start_;
   Eigen::VectorXd x_;
   int evaluations_ = 0;
@@ -230,7 +254,8 @@ Result IpoptSolver::do_solve(const Problem& problem) const {
             opts->SetNumericValue("constr_viol_tol", o.constraint_tolerance) &&
             opts->SetIntegerValue("max_iter", o.max_iterations) &&
             opts->SetIntegerValue("print_level", o.print_level) &&
-            opts->SetStringValue("hessian_approximation", "limited-memory");
+            opts->SetStringValue("hessian_approximation",
+                                 problem.has_cost_hessian() ? "exact" : "limited-memory");
   if (o.print_level == 0) ok = ok && opts->SetStringValue("sb", "yes");  // no banner
   if (std::isfinite(o.max_time_s)) ok = ok && opts->SetNumericValue("max_cpu_time", o.max_time_s);
   if (!ok) {

@@ -80,6 +80,13 @@ class CostTerm {
   virtual double evaluate(Blocks x) const = 0;
   /// grad = d(term)/dx_k, dense, sized like the k-th touched block (overwritten).
   virtual void gradient(Blocks x, int k, Eigen::Ref<Eigen::VectorXd> grad) const = 0;
+  /// Terms that touch one block may offer a second-order model: the Hessian or a positive
+  /// semidefinite stand-in for it (Gauss-Newton J^T J for a sum of squares). Ipopt then uses it
+  /// instead of its limited-memory approximation when every cost term offers one and the
+  /// problem has no constraint rows.
+  virtual bool has_hessian() const { return false; }
+  /// h = the term's Hessian model in the single touched block (overwritten, symmetric).
+  virtual void hessian(Blocks /*x*/, Eigen::Ref<Eigen::MatrixXd> h) const { h.setZero(); }
 
  protected:
   CostTerm(std::string name, std::vector<std::string> touched);

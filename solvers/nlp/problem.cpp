@@ -327,6 +327,33 @@ void Problem::cost_gradient(Eigen::Ref<const Eigen::VectorXd> x,
   }
 }
 
+bool Problem::has_cost_hessian() const {
+  const auto L = layout();
+  if (L->m != 0 || data_.costs.empty()) return false;
+  for (std::size_t t = 0; t < data_.costs.size(); ++t)
+    if (L->cost_blocks[t].size() != 1 || !data_.costs[t]->has_hessian()) return false;
+  return true;
+}
+
+void Problem::cost_hessian(Eigen::Ref<const Eigen::VectorXd> x, Eigen::Ref<Eigen::MatrixXd> h) const {
+  if (!has_cost_hessian())
+    throw std::logic_error("cost_hessian: a cost term offers no Hessian model, or there are constraints");
+  const auto L = layout();
+  check_size("x", x.size(), L->n);
+  if (h.rows() != L->n || h.cols() != L->n) throw std::invalid_argument("cost_hessian: h must be n x n");
+  h.setZero();
+  Eigen::MatrixXd part;
+  for (std::size_t t = 0; t < data_.costs.size(); ++t) {
+    const std::vector<int>& blocks = L->cost_blocks[t];
+    const auto views = views_of(*L, data_.variables, blocks, x.data());
+    const auto size = views[0].size();
+    part.resize(size, size);
+    data_.costs[t]->hessian(views, part);
+    const int at = L->var_offset[static_cast<std::size_t>(blocks[0])];
+    h.block(at, at, size, size) += part;
+  }
+}
+
 void Problem::constraints(Eigen::Ref<const Eigen::VectorXd> x,
                           Eigen::Ref<Eigen::VectorXd> g) const {
   const auto L = layout();

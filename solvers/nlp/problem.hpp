@@ -57,6 +57,11 @@ class Problem {
 
   double cost(Eigen::Ref<const Eigen::VectorXd> x) const;
   void cost_gradient(Eigen::Ref<const Eigen::VectorXd> x, Eigen::Ref<Eigen::VectorXd> grad) const;
+  /// True when there are no constraint rows and every cost term offers a Hessian model for
+  /// the single block it touches (CostTerm::has_hessian).
+  bool has_cost_hessian() const;
+  /// The sum of the cost terms' Hessian models, dense n x n (requires has_cost_hessian()).
+  void cost_hessian(Eigen::Ref<const Eigen::VectorXd> x, Eigen::Ref<Eigen::MatrixXd> h) const;
   void constraints(Eigen::Ref<const Eigen::VectorXd> x, Eigen::Ref<Eigen::VectorXd> g) const;
   /// Global (row, col) of every Jacobian nonzero, block by block in declared sparsity order.
   std::vector<Nonzero> jacobian_structure() const;

@@ -1,0 +1,51 @@
+#include "experiments/cli/fit_traffic_command.hpp"
+
+#include <iomanip>
+#include <iostream>
+
+#include "experiments/traffic_fit/traffic_fit_kinds.hpp"
+
+namespace mast::experiments {
+
+CLI::App* add_fit_traffic_command(CLI::App& fit, FitTrafficArgs& args) {
+  auto* t = fit.add_subcommand("traffic", "Lane-less traffic parameters from trajectories "
+                                          "(CSV id,t,x,y or the config's [data] format)");
+  t->add_option("--data", args.data, "Trajectory file (replaces the config's [data] file)")->required();
+  t->add_option("--config", args.config, "traffic_fit config (TOML): windows, parameters, solver")->required();
+  t->add_flag("--json", args.json, "Print one JSON object");
+  return t;
+}
+
+int run_fit_traffic_command(const FitTrafficArgs& args) {
+  nlohmann::json inputs;
+  const ExperimentResult r = run_traffic_fit(args.config, args.data, &inputs);
+  const auto& o = r.outputs;
+  if (args.json) {
+    nlohmann::json out = o;
+    out["inputs"] = inputs;
+    std::cout << out.dump(2) << "\n";
+    return r.success ? 0 : 1;
+  }
+  std::cout << "status: " << r.status << " (" << o["solver"].get<std::string>() << ", "
+            << o["evaluations"].get<int>() << " evaluations)\n";
+  for (auto it = o["estimate"].begin(); it != o["estimate"].end(); ++it) {
+    const auto& e = it.value();
+    std::cout << "  " << std::left << std::setw(16) << it.key() << " = " << e["value"].get<double>() << " +- "
+              << (e["stderr"].is_null() ? std::string("n/a") : std::to_string(e["stderr"].get<double>())) << " "
+              << e["unit"].get<std::string>() << (e["at_bound"].get<bool>() ? "  (at a bound)" : "") << "\n";
+  }
+  for (const auto& w : o["windows"]) {
+    std::cout << w["role"].get<std::string>() << " '" << w["name"].get<std::string>() << "': RMS X/Y (m) model "
+              << w["model"]["x"]["rms_m"].get<double>() << " / " << w["model"]["y"]["rms_m"].get<double>()
+              << ", constant velocity " << w["constant_velocity"]["x"]["rms_m"].get<double>() << " / "
+              << w["constant_velocity"]["y"]["rms_m"].get<double>();
+    if (w.contains("idm")) std::cout << ", IDM Y " << w["idm"]["y_rms_m"].get<double>();
+    std::cout << "; gap relative: model " << w["model"]["gap_relative"];
+    if (w.contains("idm")) std::cout << ", IDM " << w["idm"]["gap_relative"];
+    std::cout << ", CV " << w["constant_velocity"]["gap_relative"] << "\n";
+  }
+  for (const auto& l : o["model_loses_to_cv"]) std::cout << "the model does not beat constant velocity in " << l.get<std::string>() << "\n";
+  return r.success ? 0 : 1;
+}
+
+}  // namespace mast::experiments

@@ -1,0 +1,175 @@
+// Identifiability of the lane-less model (issue 5 item 5): a scene simulated with known
+// parameters ([road], [cones], [model], [simulation], [[vehicles]] as traffic_lane_less), the
+// thesis's camera noise added (8.3.2: 2 m across, 2.4 m along the road) with a new seed per
+// run, the parameters estimated with fitted initial states, and the 2-sigma intervals scored
+// against the truth. Extra table:
+//   [study]  seeds (runs), noise_x_m, noise_y_m, parameters (names), solver,
+//            fit_initial_state (default true)
+//   [start]  start values as in traffic_fit (omit: the truth scaled by 1.25)
+#include <cmath>
+#include <iomanip>
+#include <sstream>
+
+#include "experiments/traffic/traffic_config.hpp"
+#include "experiments/traffic_fit/traffic_fit_config.hpp"
+#include "experiments/traffic_fit/traffic_fit_kinds.hpp"
+#include "fitting/traffic/fit_lane_less.hpp"
+#include "fitting/traffic/synthetic_traffic.hpp"
+
+namespace mast::experiments {
+namespace {
+
+struct Study {
+  traffic::TrafficConfig truth;
+  problems::IdentificationSetup setup;
+  fitting::SyntheticOptions noise;
+  int seeds = 50;
+  std::uint64_t first_seed = 1;
+  std::string solver = "ipopt";
+  nlohmann::json inputs;
+};
+
+class IdentifiabilityExperiment : public Experiment {
+ public:
+  explicit IdentifiabilityExperiment(Study s) : s_(std::move(s)) {}
+  nlohmann::json inputs() const override { return s_.inputs; }
+
+  ExperimentResult run() const override {
+    ExperimentResult result;
+    const auto& free = s_.setup.free;
+    const auto nf = static_cast<Eigen::Index>(free.size());
+    problems::TrafficParameterValues truth_values;
+    truth_values.gains = s_.truth.options.gains;
+    truth_values.weight_exponent = 1;
+    const Eigen::VectorXd all_truth = truth_values.as_vector();
+    Eigen::VectorXd truth(nf);
+    for (Eigen::Index q = 0; q < nf; ++q) truth(q) = all_truth(static_cast<int>(free[static_cast<std::size_t>(q)]));
+
+    fitting::CsvTable table({"seed", "parameter", "truth", "estimate", "stderr", "inside_2sigma", "status"});
+    Eigen::VectorXd inside = Eigen::VectorXd::Zero(nf), sum_err = Eigen::VectorXd::Zero(nf),
+                    sum_se = Eigen::VectorXd::Zero(nf), sum_sq = Eigen::VectorXd::Zero(nf);
+    int solved = 0, failed = 0;
+    long evaluations = 0;
+    fitting::LaneLessFitOptions fo;
+    fo.solver = s_.solver;
+    for (int k = 0; k < s_.seeds; ++k) {
+      fitting::SyntheticOptions noise = s_.noise;
+      noise.seed = s_.first_seed + static_cast<std::uint64_t>(k);
+      const auto syn = fitting::synthetic_case(s_.truth.scene, s_.truth.tracks, s_.truth.options, noise,
+                                               "seed " + std::to_string(noise.seed));
+      const auto e = fitting::fit_lane_less({syn.c}, s_.setup, fo);
+      evaluations += e.evaluations;
+      const bool ok = e.success() && e.stderrs.allFinite();
+      ok ? ++solved : ++failed;
+      for (Eigen::Index q = 0; q < nf; ++q) {
+        const double est = e.estimate(q), se = e.stderrs(q);
+        const bool in = ok && std::abs(est - truth(q)) <= 2 * se;
+        table.add_row({static_cast<double>(noise.seed), static_cast<double>(q), truth(q), est, se, in ? 1.0 : 0.0,
+                       ok ? 0.0 : 1.0});
+        if (!ok) continue;
+        inside(q) += in ? 1 : 0;
+        sum_err(q) += est - truth(q);
+        sum_sq(q) += (est - truth(q)) * (est - truth(q));
+        sum_se(q) += se;
+      }
+    }
+    auto& out = result.outputs;
+    nlohmann::json per = nlohmann::json::object();
+    double all_inside = 0;
+    bool bias_ok = true;
+    for (Eigen::Index q = 0; q < nf; ++q) {
+      const auto i = static_cast<std::size_t>(free[static_cast<std::size_t>(q)]);
+      const double n = std::max(1, solved);
+      const double bias = sum_err(q) / n, mean_se = sum_se(q) / n;
+      all_inside += inside(q);
+      bias_ok = bias_ok && std::abs(bias) < mean_se;
+      per[problems::kTrafficParameterNames[i]] = {
+          {"truth", truth(q)}, {"coverage_2sigma", inside(q) / n}, {"bias", bias}, {"mean_stderr", mean_se},
+          {"bias_over_stderr", mean_se > 0 ? bias / mean_se : std::nan("")},
+          {"rmse", std::sqrt(sum_sq(q) / n)}, {"unit", problems::kTrafficParameterUnits[i]}};
+    }
+    const double coverage = solved > 0 ? all_inside / (static_cast<double>(solved) * static_cast<double>(nf)) : 0.0;
+    out["parameters"] = per;
+    out["coverage_2sigma"] = coverage;
+    out["bias_below_one_stderr"] = bias_ok;
+    out["runs"] = s_.seeds;
+    out["solved"] = solved;
+    out["failed"] = failed;
+    out["evaluations"] = evaluations;
+    std::ostringstream md;
+    md << "# Identifiability: " << s_.seeds << " seeds, noise " << s_.noise.noise_x << " m across, "
+       << s_.noise.noise_y << " m along\n\n| parameter | truth | coverage of 2 sigma | bias | mean stderr | bias / stderr | RMSE |\n"
+          "|---|---|---|---|---|---|---|\n";
+    for (auto it = per.begin(); it != per.end(); ++it) {
+      const auto& j = it.value();
+      char line[256];
+      std::snprintf(line, sizeof line, "| %s | %.4g | %.3f | %.3g | %.3g | %.3f | %.3g |\n", it.key().c_str(),
+                    j["truth"].get<double>(), j["coverage_2sigma"].get<double>(), j["bias"].get<double>(),
+                    j["mean_stderr"].get<double>(), j["bias_over_stderr"].get<double>(), j["rmse"].get<double>());
+      md << line;
+    }
+    md << "\nAll parameters together: " << std::fixed << std::setprecision(3) << coverage << " of the 2-sigma intervals hold the truth; "
+       << solved << " of " << s_.seeds << " fits solved.\n";
+    result.tables = {{"estimates.csv", table}};
+    std::vector<std::string> names;
+    for (auto p : free) names.push_back(problems::kTrafficParameterNames[static_cast<std::size_t>(p)]);
+    result.texts = {{"report.md", md.str()},
+                    {"plot_parameters.json", nlohmann::json{{"parameters", names}}.dump(2) + "\n"}};
+    result.success = failed == 0;
+    result.status = failed == 0 ? "ok" : std::to_string(failed) + " fits failed";
+    return result;
+  }
+
+ private:
+  Study s_;
+};
+
+std::unique_ptr<Experiment> parse(const ConfigTable& root) {
+  Study s;
+  s.truth = traffic::read_traffic_config(root);
+  const ConfigTable study = root.table("study");
+  s.seeds = static_cast<int>(study.integer_or("seeds", 50, Range::between(1, 100000)));
+  s.first_seed = static_cast<std::uint64_t>(study.integer_or("first_seed", 1, Range::non_negative()));
+  s.noise.noise_x = study.number_or("noise_x_m", 2.0, Range::non_negative());
+  s.noise.noise_y = study.number_or("noise_y_m", 2.4, Range::non_negative());
+  s.solver = study.string_or("solver", "ipopt");
+  s.setup.free = traffic_fit::read_free_parameters(study);
+  s.setup.fit_initial_state = study.boolean_or("fit_initial_state", true);
+  if (s.setup.free.empty()) study.fail("parameters", "is empty: nothing to estimate");
+  if (const auto start = root.optional_table("start")) {
+    s.setup.fixed = traffic_fit::read_parameter_values(*start);
+  } else {
+    s.setup.fixed.gains = s.truth.options.gains;
+    Eigen::VectorXd v = s.setup.fixed.as_vector();
+    for (auto p : s.setup.free) v(static_cast<int>(p)) *= 1.25;
+    s.setup.fixed = problems::TrafficParameterValues::from_vector(v);
+  }
+  // Fixed parameters stay at the truth; only the free ones start elsewhere.
+  {
+    problems::TrafficParameterValues t;
+    t.gains = s.truth.options.gains;
+    Eigen::VectorXd v = t.as_vector();
+    const Eigen::VectorXd start = s.setup.fixed.as_vector();
+    for (auto p : s.setup.free) v(static_cast<int>(p)) = start(static_cast<int>(p));
+    s.setup.fixed = problems::TrafficParameterValues::from_vector(v);
+    s.setup.fixed.gains.vx_smoothing = s.truth.options.gains.vx_smoothing;
+  }
+  s.inputs = s.truth.inputs();
+  std::vector<std::string> names;
+  for (auto p : s.setup.free) names.push_back(problems::kTrafficParameterNames[static_cast<std::size_t>(p)]);
+  s.inputs["study"] = {{"seeds", s.seeds}, {"first_seed", s.first_seed}, {"noise_x_m", s.noise.noise_x},
+                       {"noise_y_m", s.noise.noise_y}, {"parameters", names}, {"solver", s.solver},
+                       {"fit_initial_state", s.setup.fit_initial_state}};
+  return std::make_unique<IdentifiabilityExperiment>(std::move(s));
+}
+
+}  // namespace
+
+ExperimentKind traffic_identifiability_kind() {
+  return {"traffic_identifiability",
+          "Issue 5 item 5: lane-less parameters recovered from synthetic data with the thesis's "
+          "camera noise over many seeds; coverage of the 2-sigma intervals and bias",
+          parse, "traffic_identifiability.py"};
+}
+
+}  // namespace mast::experiments

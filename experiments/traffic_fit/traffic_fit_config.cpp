@@ -1,0 +1,173 @@
+#include "experiments/traffic_fit/traffic_fit_config.hpp"
+
+#include <cmath>
+#include <filesystem>
+#include <limits>
+
+#include "experiments/config/config_error.hpp"
+#include "fitting/traffic_data/fcdata_reader.hpp"
+#include "fitting/traffic_data/songdo_reader.hpp"
+#include "solvers/nlp/solver.hpp"
+
+namespace mast::experiments::traffic_fit {
+
+namespace {
+
+constexpr double kInf = std::numeric_limits<double>::infinity();
+const Range kAngle{0.0, 180.0, false, false};
+
+std::vector<int> ids(const ConfigTable& t, const std::string& key) {
+  std::vector<int> out;
+  if (!t.has(key)) return out;
+  for (double v : t.numbers(key, Range::any())) {
+    if (v != std::floor(v)) t.fail(key, "must hold integer vehicle ids");
+    out.push_back(static_cast<int>(v));
+  }
+  return out;
+}
+
+}  // namespace
+
+problems::TrafficParameterValues read_parameter_values(const ConfigTable& t) {
+  problems::TrafficParameterValues v;
+  auto& g = v.gains;
+  g.k_x = t.number_or("k_x", 0.6, Range::non_negative());
+  g.b_x = t.number_or("b_x", 1.4, Range::non_negative());
+  g.k_y = t.number_or("k_y", 0.4, Range::non_negative());
+  g.b_y = t.number_or("b_y", 1.2, Range::non_negative());
+  g.g_y = t.number_or("g_y_m", 5.0, Range::non_negative());
+  g.k_tilde = t.number_or("k_tilde_s", 0.0, Range::non_negative());
+  g.m = t.number_or("m_per_s", 0.0, Range::non_negative());
+  v.weight_exponent = t.number_or("weight_exponent", 1.0, Range::non_negative());
+  g.v_y0 = t.number_or("v_y0_mps", 10.0, Range::non_negative());
+  g.vx_smoothing = t.number_or("vx_smoothing_mps", 0.05, Range::non_negative());
+  return v;
+}
+
+std::vector<problems::TrafficParameter> read_free_parameters(const ConfigTable& fit) {
+  std::vector<problems::TrafficParameter> out;
+  for (const std::string& name : fit.strings("parameters")) {
+    problems::TrafficParameter p{};
+    try {
+      p = problems::traffic_parameter(name);
+    } catch (const std::invalid_argument& e) {
+      fit.fail("parameters", e.what());
+    }
+    for (auto q : out)
+      if (q == p) fit.fail("parameters", "names '" + name + "' twice");
+    out.push_back(p);
+  }
+  return out;
+}
+
+TrafficFitConfig read_traffic_fit_config(const ConfigTable& root, const std::string& data_override) {
+  TrafficFitConfig c;
+  const ConfigTable data = root.table("data");
+  std::string file = data.string("file");
+  c.format = data.choice("format", {"csv", "fcdata", "songdo"});
+  std::filesystem::path path = std::filesystem::path(root.source_name()).parent_path() / file;
+  if (!data_override.empty()) path = data_override;
+  const double road_width = data.number_or("road_width_m", 0.0, Range::non_negative());
+  fitting::FcdataOptions fco;
+  fco.lane_width = data.number_or("lane_width_m", 3.5, Range::positive());
+  fitting::SongdoOptions so;
+  so.road_section = data.string_or("road_section", so.road_section);
+  so.fps = data.number_or("fps_hz", so.fps, Range::positive());
+  so.road_width = road_width;
+  if (c.format != "fcdata" && data.has("lane_width_m")) data.fail("lane_width_m", "is for format = \"fcdata\" only");
+  if (c.format != "songdo" && (data.has("road_section") || data.has("fps_hz")))
+    data.fail(data.has("road_section") ? "road_section" : "fps_hz", "is for format = \"songdo\" only");
+  fitting::TrajectorySet set;
+  try {
+    if (c.format == "csv") set = fitting::read_trajectories(path);
+    else if (c.format == "fcdata") set = fitting::read_fcdata(path, fco);
+    else set = fitting::read_songdo(path, so);
+  } catch (const std::invalid_argument& e) {
+    throw InputError(e.what());
+  }
+  c.source = path.string();
+
+  const auto cases = root.optional_table("cases");
+  fitting::CaseOptions base;
+  base.road_width = road_width;
+  if (cases) {
+    base.step = cases->number_or("step_s", 0.1, Range::positive());
+    base.cones.aov_y = cases->number_or("aov_y_deg", 60.0, kAngle) * M_PI / 180;
+    base.cones.aov_x = cases->number_or("aov_x_deg", 120.0, kAngle) * M_PI / 180;
+    base.cones.range_y = cases->number_or("range_y_m", 100.0, Range::positive());
+    base.cones.range_x = cases->number_or("range_x_m", kInf, Range::positive());
+    base.min_distance = cases->number_or("min_distance_m", 0.1, Range::positive());
+    base.sigma_x = cases->number_or("sigma_x_m", 1.0, Range::positive());
+    base.sigma_y = cases->number_or("sigma_y_m", 1.0, Range::positive());
+  } else {
+    base.cones.range_y = 100;
+  }
+  auto windows = [&](const std::string& key, std::vector<fitting::WindowCase>& into, bool required) {
+    const auto list = root.has(key) ? root.tables(key) : std::vector<ConfigTable>{};
+    if (required && list.empty()) root.fail(key, "needs at least one [[" + key + "]] window");
+    for (std::size_t i = 0; i < list.size(); ++i) {
+      const ConfigTable& w = list[i];
+      fitting::CaseOptions o = base;
+      const std::string name = w.string_or("name", key + " " + std::to_string(i + 1));
+      o.t0 = w.number("t0_s", Range::any());
+      o.duration = w.number("duration_s", Range::positive());
+      o.replayed = ids(w, "replayed");
+      o.only = ids(w, "only");
+      o.modelled = ids(w, "modelled");
+      try {
+        into.push_back(fitting::make_window_case(set, o, name));
+      } catch (const std::invalid_argument& e) {
+        w.fail("t0_s", e.what());
+      }
+    }
+  };
+  windows("calibration", c.calibration, true);
+  windows("validation", c.validation, false);
+
+  const ConfigTable fit = root.table("fit");
+  c.setup.free = read_free_parameters(fit);
+  c.solver = fit.string_or("solver", "ipopt");
+  c.compare_solver = fit.string_or("compare_solver", "nlopt-bobyqa");
+  for (const auto& [key, name] : {std::pair{"solver", c.solver}, std::pair{"compare_solver", c.compare_solver}}) {
+    if (name.empty() && std::string(key) == "compare_solver") continue;
+    const auto known = nlp::solver_names();
+    if (std::find(known.begin(), known.end(), name) == known.end()) {
+      std::string list;
+      for (const auto& k : known) list += (list.empty() ? "" : ", ") + k;
+      fit.fail(key, "is not a solver (known: " + list + ")");
+    }
+  }
+  c.starts = static_cast<int>(fit.integer_or("starts", 1, Range::between(1, 1000)));
+  c.seed = static_cast<std::uint64_t>(fit.integer_or("seed", 1, Range::non_negative()));
+  c.setup.fit_initial_state = fit.boolean_or("fit_initial_state", false);
+  c.idm = fit.boolean_or("idm", true);
+  if (c.setup.free.empty() && !c.setup.fit_initial_state) fit.fail("parameters", "is empty: nothing to estimate");
+  const auto start = root.optional_table("start");
+  c.setup.fixed = start ? read_parameter_values(*start) : problems::TrafficParameterValues{};
+
+  nlohmann::json& in = c.inputs_json;
+  in["data"] = {{"file", c.source}, {"format", c.format}, {"vehicles", set.vehicles.size()}};
+  in["cases"] = {{"step_s", base.step}, {"aov_y_deg", base.cones.aov_y * 180 / M_PI},
+                 {"aov_x_deg", base.cones.aov_x * 180 / M_PI}, {"range_y_m", base.cones.range_y},
+                 {"sigma_x_m", base.sigma_x}, {"sigma_y_m", base.sigma_y}};
+  auto describe = [](const std::vector<fitting::WindowCase>& ws) {
+    nlohmann::json a = nlohmann::json::array();
+    for (const auto& w : ws)
+      a.push_back({{"name", w.c.name}, {"steps", w.c.steps()}, {"modelled", w.c.modelled.size()},
+                   {"vehicles", w.data_id.size()}, {"data_ids", w.data_id}, {"dropped", w.dropped}});
+    return a;
+  };
+  in["calibration"] = describe(c.calibration);
+  in["validation"] = describe(c.validation);
+  std::vector<std::string> names;
+  for (auto p : c.setup.free) names.push_back(problems::kTrafficParameterNames[static_cast<std::size_t>(p)]);
+  in["fit"] = {{"parameters", names}, {"solver", c.solver}, {"compare_solver", c.compare_solver},
+               {"starts", c.starts}, {"seed", c.seed}, {"fit_initial_state", c.setup.fit_initial_state},
+               {"idm", c.idm}};
+  const Eigen::VectorXd v = c.setup.fixed.as_vector();
+  for (int i = 0; i < problems::kTrafficParameters; ++i)
+    in["start"][problems::kTrafficParameterNames[static_cast<std::size_t>(i)]] = v(i);
+  return c;
+}
+
+}  // namespace mast::experiments::traffic_fit

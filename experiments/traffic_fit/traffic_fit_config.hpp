@@ -1,0 +1,53 @@
+#pragma once
+// Config of the traffic_fit kind (issue 5 item 6). Units in the key names.
+//   [data]      file (relative to the config), format = "csv" | "fcdata" | "songdo",
+//               road_width_m (omit: the data's), lane_width_m (fcdata, default 3.5),
+//               road_section (songdo, default "1_2"), fps_hz (songdo, default 29.97)
+//   [cases]     step_s (graph and sample step, default 0.1), aov_y_deg (default 60),
+//               aov_x_deg (default 120), range_y_m (default 100), range_x_m (omit: unbounded),
+//               min_distance_m (default 0.1), sigma_x_m, sigma_y_m (residual scales, default 1)
+//   [[calibration]], [[validation]]  name, t0_s, duration_s, replayed = [data ids],
+//               modelled = [data ids] (omit: every vehicle not replayed), only = [data ids]
+//               (omit: every vehicle observed throughout the window takes part)
+//   [fit]       parameters = names of problems::kTrafficParameterNames, solver (default
+//               "ipopt"), compare_solver (a derivative-free method run side by side, "" for
+//               none; default "nlopt-bobyqa"), starts (default 1), seed, fit_initial_state
+//               (default false), idm (IDM baseline, default true)
+//   [start]     k_x, b_x (1/s^2, 1/s), k_y, b_y, g_y_m, k_tilde_s, m_per_s, weight_exponent,
+//               v_y0_mps: start of the free parameters, value of the fixed ones
+// Data errors (file:line:column from the readers) and windows that leave the data are
+// InputErrors raised while reading the config, so a bad run writes nothing.
+#include <cstdint>
+#include <nlohmann/json.hpp>
+#include <string>
+#include <vector>
+
+#include "experiments/config/config_table.hpp"
+#include "fitting/traffic/fit_lane_less.hpp"
+
+namespace mast::experiments::traffic_fit {
+
+struct TrafficFitConfig {
+  std::string source;  // data file as read
+  std::string format;
+  std::vector<fitting::WindowCase> calibration, validation;
+  problems::IdentificationSetup setup;
+  std::string solver = "ipopt", compare_solver = "nlopt-bobyqa";
+  int starts = 1;
+  std::uint64_t seed = 1;
+  bool idm = true;
+  nlohmann::json inputs_json;
+
+  nlohmann::json inputs() const { return inputs_json; }
+};
+
+/// Reads the tables above; `data_override` (non-empty) replaces [data] file, relative to the
+/// working directory.
+TrafficFitConfig read_traffic_fit_config(const ConfigTable& root, const std::string& data_override);
+
+/// [start] into values (shared with the identifiability study).
+problems::TrafficParameterValues read_parameter_values(const ConfigTable& t);
+/// [fit] parameters into the enum, failing at the key for an unknown or repeated name.
+std::vector<problems::TrafficParameter> read_free_parameters(const ConfigTable& fit);
+
+}  // namespace mast::experiments::traffic_fit

@@ -1,0 +1,26 @@
+#pragma once
+// The experiment kinds of thesis 8.3-8.4 identification (issue 5):
+//   traffic_fit              the lane-less model's parameters from real trajectories (CSV,
+//                            Treiber's .FCdata, the Songdo drone CSV): calibration windows,
+//                            validation windows, constant-velocity and IDM baselines, metrics
+//                            (8.4)-(8.7), per-vehicle tables like Tables 8.2-8.3
+//   traffic_identifiability  synthetic data from known parameters with the thesis's camera
+//                            noise, many seeds: coverage of the 2-sigma intervals and bias
+#include <filesystem>
+#include <nlohmann/json.hpp>
+#include <string>
+
+#include "experiments/runner/experiment.hpp"
+
+namespace mast::experiments {
+
+ExperimentKind traffic_fit_kind();
+ExperimentKind traffic_identifiability_kind();
+
+/// `mast fit traffic`: the traffic_fit config at `config` with its [data] file replaced by
+/// `data` (any format the config names; empty keeps the config's). Returns the run's result
+/// (outputs as in summary.json). Throws InputError for bad configs or data.
+ExperimentResult run_traffic_fit(const std::filesystem::path& config, const std::string& data,
+                                 nlohmann::json* inputs = nullptr);
+
+}  // namespace mast::experiments

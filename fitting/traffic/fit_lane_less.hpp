@@ -1,0 +1,121 @@
+#pragma once
+// Identification of the lane-less model from trajectories (issue 5 items 3-4): windows cut from
+// a TrajectorySet become IdentificationCases (problems/traffic/lane_less_identification.hpp),
+// the parameters are estimated with Ipopt on exact derivatives (or any NLopt method, with
+// multiple starts), and predictions are scored with the thesis's metrics (8.4)-(8.7) and the
+// per-vehicle errors of Tables 8.2-8.3, beside the constant-velocity baseline.
+//
+// Standard errors are Gauss-Newton: with J the exact Jacobian of the scaled residuals at the
+// optimum and s^2 = sum r^2 / (m - p), Cov = s^2 (J^T J)^{-1}. They assume independent errors
+// of the stated relative scales (sigma_x, sigma_y); errors correlated in time (e.g. a shaking
+// camera that moves every vehicle of a frame together) make them optimistic.
+#include <Eigen/Core>
+#include <limits>
+#include <string>
+#include <vector>
+
+#include "fitting/traffic_data/trajectory_set.hpp"
+#include "problems/traffic/lane_less_identification.hpp"
+#include "solvers/nlp/result.hpp"
+#include "solvers/nlp/solver.hpp"
+
+namespace mast::fitting {
+
+namespace traffic = mast::dynamics::traffic;
+
+/// How a window of data becomes a case.
+struct CaseOptions {
+  double t0 = 0;            // s, start of the window (data time)
+  double duration = 15;     // s
+  double step = 0.1;        // s, graph and sample step
+  double road_width = 0;    // m; 0: the data's road_width
+  std::vector<int> replayed;  // data ids replayed from the data; every other vehicle present
+                              // over the whole window is modelled
+  std::vector<int> modelled;  // if not empty: only these data ids are modelled, every other
+                              // vehicle present over the window is replayed
+  std::vector<int> only;    // if not empty: only these data ids take part (modelled or replayed)
+  traffic::ConeOptions cones;  // range_y bounds who sees whom; the pseudo-leader is put beyond
+                               // every range, so vehicles with nothing ahead drive at v_y0
+  double min_distance = 0.1;   // m
+  double sigma_x = 1, sigma_y = 1;  // m, residual scales
+};
+
+/// The window as a case: positions on the grid t0 + k step by linear interpolation, the initial
+/// velocities from the data (or estimated), graphs observed at every step, the pseudo-leader
+/// out of range (range_y beyond the foremost position of the window; with an unbounded range_y
+/// it is placed at the foremost position plus 1 km). Vehicles not observed over the whole
+/// window are left out (listed in `dropped`). `data_id` maps case ids to data ids. Throws
+/// std::invalid_argument naming the source and the window when no vehicle is modelled, the
+/// window leaves the data, or a footprint is off the road (vehicle, time, position).
+struct WindowCase {
+  problems::IdentificationCase c;
+  std::vector<int> data_id;   // case id -> data id
+  std::vector<int> dropped;   // data ids seen in the window but not throughout it
+};
+WindowCase make_window_case(const TrajectorySet& set, const CaseOptions& options,
+                            const std::string& name);
+
+/// Errors along one axis of a prediction (positions at steps 1..K of each modelled vehicle).
+struct AxisErrors {
+  std::vector<double> rms_t;         // m, usual RMS over vehicles at each step (errata 9)
+  std::vector<double> rms_thesis_t;  // m, (8.4) as printed: sqrt(sum e^2) / n_c
+  double rmsc = 0;       // m, mean of rms_t over steps (8.5)
+  double avg_abs = 0;    // m, (8.6)
+  double max_abs = 0;    // m, (8.7)
+  double rms = 0;        // m, RMS over every residual
+  std::vector<double> vehicle_avg_abs, vehicle_max_abs;  // m, Tables 8.2-8.3
+};
+
+struct PredictionErrors {
+  AxisErrors x, y;
+  double gap_rms = 0;       // m, RMS error of the spacing to the leader in the observed graph
+  double gap_relative = 0;  // sqrt(sum (s_sim - s_obs)^2 / sum s_obs^2) (Treiber's measure)
+  int gap_samples = 0;      // (vehicle, step) pairs with a vehicle leader
+};
+
+/// Scores simulated positions ((K + 1) x modelled, row 0 the start) against the case.
+PredictionErrors prediction_errors(const problems::IdentificationCase& c, const Eigen::MatrixXd& x,
+                                   const Eigen::MatrixXd& y);
+/// Constant-velocity extrapolation from the observed initial states.
+PredictionErrors constant_velocity_errors(const problems::IdentificationCase& c);
+
+struct LaneLessFitOptions {
+  std::string solver = "ipopt";   // or any name of nlp::solver_names()
+  nlp::SolverOptions solver_options;
+  int starts = 1;                 // > 1: more starts, uniform in the bounds of the free parameters
+  std::uint64_t seed = 1;
+};
+
+struct LaneLessEstimate {
+  problems::TrafficParameterValues values;     // all nine, the free ones estimated
+  std::vector<problems::TrafficParameter> free;
+  Eigen::VectorXd estimate, stderrs;           // free parameters, in `free` order
+  Eigen::MatrixXd correlation;                 // free x free
+  Eigen::VectorXd theta;                       // the whole estimated vector
+  nlp::Result solve;                           // the best start's result
+  int starts_run = 0, evaluations = 0;         // all starts together
+  double residual_scale = 0;                   // s of the Gauss-Newton covariance
+  std::string message;                         // why standard errors are missing, if they are
+  bool success() const { return solve.success(); }
+};
+
+/// Estimates the free parameters on the cases (stacked). Throws std::invalid_argument for bad
+/// cases; a failed solve is reported in .solve with the standard errors left NaN.
+LaneLessEstimate fit_lane_less(const std::vector<problems::IdentificationCase>& cases,
+                               const problems::IdentificationSetup& setup,
+                               const LaneLessFitOptions& options = {});
+
+/// Simulated (x, y) of a case at estimated values; with `theta` from a fit with fitted initial
+/// states, `case_index` picks that case's states (else the observed ones are used).
+struct CasePrediction {
+  Eigen::MatrixXd x, y;
+};
+CasePrediction predict_case(const problems::IdentificationCase& c,
+                            const problems::TrafficParameterValues& values,
+                            const Eigen::VectorXd* initial_state = nullptr);
+/// The initial state of case `case_index` inside theta (fit_initial_state), else observed.
+Eigen::VectorXd initial_state_of(const std::vector<problems::IdentificationCase>& cases,
+                                 const problems::IdentificationSetup& setup,
+                                 const Eigen::VectorXd& theta, std::size_t case_index);
+
+}  // namespace mast::fitting

@@ -1,0 +1,99 @@
+#pragma once
+// Calibrates the Intelligent Driver Model to observed followers (issue 5 item 4, the
+// longitudinal baseline) with the NLP of problems/traffic/idm_calibration.hpp, solved by any
+// mast back-end (Ipopt with exact AD gradients, or an NLopt method, derivative-free or global),
+// and reports the estimate the way fit_k_theta does: Gauss-Newton standard errors from the exact
+// AD residual Jacobian J at the optimum, Cov = s^2 (J^T J)^{-1}, s^2 = sum r^2 / (n - p). They
+// assume independent, equal-variance residuals; real car-following residuals are strongly
+// autocorrelated (a simulated trajectory drifts), so on real data they are optimistic, and a
+// parameter at a bound has no meaningful standard error.
+//
+// Error measures (every fit and baseline reports all of them):
+//   rms_position        sqrt(mean (y_sim - y_obs)^2) over rows after the first, m
+//   rms_gap             sqrt(mean (s_sim - s_obs)^2) over those rows with a leader, m
+//   relative_gap_error  sqrt(sum (s_sim - s_obs)^2 / sum s_obs^2) over the same rows: Treiber's
+//                       relative gap error (calibTraj; Treiber and Kesting 2013), for which 11-29 %
+//                       is the published range of calibrated IDMs.
+// With a leader, s_sim - s_obs = -(y_sim - y_obs): gap and position errors differ only in the
+// rows they cover and in the normalisation.
+#include <Eigen/Core>
+#include <array>
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include "problems/traffic/idm_calibration.hpp"
+#include "solvers/nlp/result.hpp"
+#include "solvers/nlp/solver.hpp"
+
+namespace mast::fitting {
+
+struct TrajectoryErrors {
+  std::string name;            // case name, or "all" for the pooled errors
+  int rows = 0;                // rows compared (every row after the first)
+  int gap_rows = 0;            // of those, rows with a leader
+  double rms_position = 0;     // m
+  double rms_gap = 0;          // m (NaN without gap rows)
+  double relative_gap_error = 0;  // dimensionless (NaN without gap rows)
+};
+
+/// Errors of a predicted follower position (one value per row of the case).
+TrajectoryErrors trajectory_errors(const problems::FollowerCase& c, const Eigen::VectorXd& y_predicted);
+/// Pooled over cases: sums of squares over all rows of all cases.
+TrajectoryErrors pooled_errors(const std::vector<problems::FollowerCase>& cases,
+                               const std::vector<Eigen::VectorXd>& y_predicted);
+
+struct FollowerPrediction {
+  Eigen::VectorXd y, v;  // predicted centre position (m) and speed (m/s) at every t
+  TrajectoryErrors errors;
+};
+
+/// The constant-velocity baseline: y(t) = y(t0) + vy(t0) (t - t0), v = vy(t0).
+FollowerPrediction constant_velocity_prediction(const problems::FollowerCase& c);
+/// The IDM with given parameters, simulated as in the calibration.
+FollowerPrediction idm_prediction(const problems::FollowerCase& c, const problems::IdmParameters& p,
+                                  const problems::IdmSimulationOptions& simulation = {});
+
+struct IdmFitOptions {
+  std::string solver = "ipopt";   // or any nlp::solver_names() entry, e.g. "nlopt-bobyqa"
+  std::array<bool, problems::kIdmParameters> free{true, true, true, true, true};
+  problems::IdmParameters start;  // start of free parameters, value of fixed ones
+  problems::IdmBounds bounds;
+  problems::IdmObjective objective = problems::IdmObjective::position;
+  problems::IdmSimulationOptions simulation;
+  /// Number of starts: the first from `start`, the others drawn uniformly inside the bounds
+  /// (free parameters only) from `seed`; the best successful solve wins. Useful for
+  /// derivative-free and global methods and for local methods on multimodal fits.
+  int starts = 1;
+  std::uint64_t seed = 1;  // also passed to stochastic NLopt methods
+  nlp::SolverOptions solver_options;
+};
+
+struct IdmEstimate {
+  problems::IdmParameters parameters;
+  Eigen::VectorXd values;       // all 5, in IdmParameter order
+  Eigen::VectorXd stderrs;      // 5; 0 for fixed parameters; +inf if J^T J is singular
+  Eigen::MatrixXd correlation;  // 5 x 5; identity on fixed rows and columns
+  bool identifiable = false;    // J^T J of the free parameters is numerically invertible
+  /// Free parameters within 1e-6 (relative to the bound width) of a bound: their standard
+  /// errors and correlations are not meaningful (the optimum is not stationary there).
+  std::array<bool, problems::kIdmParameters> at_bound{};
+  std::vector<int> free;        // indices of the estimated parameters
+  TrajectoryErrors errors;      // pooled over the cases
+  std::vector<TrajectoryErrors> per_case;
+  double cost = 0;              // (1/2) sum r^2 of the fitted objective at the estimate
+  int residuals = 0;
+  nlp::Result solve;            // of the best start
+  int total_evaluations = 0;    // over all starts
+  int starts_run = 0;
+  int starts_succeeded = 0;
+  bool success() const { return solve.success(); }
+};
+
+/// Throws std::invalid_argument for bad cases or options (see problems::idm_problem; also an
+/// unknown solver name, starts < 1); a failed solve is reported in .solve, with the standard
+/// errors left at 0 and the errors evaluated at the start.
+IdmEstimate calibrate_idm(const std::vector<problems::FollowerCase>& cases,
+                          const IdmFitOptions& options = {});
+
+}  // namespace mast::fitting

@@ -1,0 +1,286 @@
+#include "fitting/traffic_data/songdo_reader.hpp"
+
+#include <algorithm>
+#include <charconv>
+#include <cmath>
+#include <fstream>
+#include <limits>
+#include <map>
+#include <set>
+#include <sstream>
+#include <stdexcept>
+#include <vector>
+
+namespace mast::fitting {
+namespace {
+
+std::string num(double v) {
+  char buf[32];
+  const auto res = std::to_chars(buf, buf + sizeof buf, v);
+  return std::string(buf, res.ptr);
+}
+
+std::string where(const std::string& source, std::size_t line) {
+  return source + ":" + std::to_string(line) + ": ";
+}
+
+std::string trim(const std::string& s) {
+  const auto b = s.find_first_not_of(" \t\r");
+  if (b == std::string::npos) return {};
+  return s.substr(b, s.find_last_not_of(" \t\r") - b + 1);
+}
+
+// Comma-separated fields, trimmed; the file has no quoted fields (no field holds a comma).
+std::vector<std::string> split_commas(const std::string& line) {
+  std::vector<std::string> out;
+  std::size_t b = 0;
+  while (true) {
+    const std::size_t e = line.find(',', b);
+    out.push_back(trim(line.substr(b, e == std::string::npos ? std::string::npos : e - b)));
+    if (e == std::string::npos) break;
+    b = e + 1;
+  }
+  return out;
+}
+
+enum Col { kId, kFrame, kX, kY, kLength, kWidth, kClass, kSection, kNumCols };
+constexpr const char* kColNames[kNumCols] = {"Vehicle_ID",    "Frame_Number",   "Local_X",
+                                             "Local_Y",       "Vehicle_Length", "Vehicle_Width",
+                                             "Vehicle_Class", "Road_Section"};
+
+struct Row {
+  int id = 0;
+  long frame = 0;
+  double px = 0, py = 0;  // Local_X, Local_Y
+  std::size_t line = 0;
+};
+
+struct Vehicle {
+  std::vector<Row> rows;
+  double length = 0, width = 0;  // 0: not seen yet
+  int cls = -1;                  // -1: not seen yet
+};
+
+class Fields {
+ public:
+  Fields(const std::vector<std::string>& f, const std::size_t* index, const std::string& source,
+         std::size_t line)
+      : f_(f), index_(index), source_(source), line_(line) {}
+
+  const std::string& text(Col c) const { return f_[index_[c]]; }
+  bool empty(Col c) const { return text(c).empty(); }
+
+  double number(Col c) const {
+    const std::string& s = text(c);
+    if (s.empty()) fail(c, "is empty");
+    double v = 0;
+    const auto res = std::from_chars(s.data(), s.data() + s.size(), v);
+    if (res.ec != std::errc() || res.ptr != s.data() + s.size())
+      fail(c, "'" + s + "' is not a number");
+    if (!std::isfinite(v)) fail(c, "value " + s + " is not finite");
+    return v;
+  }
+
+  long integer(Col c, long min_value) const {
+    const double v = number(c);
+    if (v != std::floor(v) || v < static_cast<double>(min_value) ||
+        v > std::numeric_limits<int>::max()) {
+      fail(c, num(v) + " is not an integer >= " + std::to_string(min_value));
+    }
+    return static_cast<long>(v);
+  }
+
+  [[noreturn]] void fail(Col c, const std::string& what) const {
+    throw std::invalid_argument(where(source_, line_) + "column '" + kColNames[c] + "': " + what);
+  }
+
+ private:
+  const std::vector<std::string>& f_;
+  const std::size_t* index_;
+  const std::string& source_;
+  std::size_t line_;
+};
+
+}  // namespace
+
+TrajectorySet parse_songdo(const std::string& text, const std::string& source,
+                           const SongdoOptions& options, SongdoProjection* projection) {
+  if (!std::isfinite(options.fps) || !(options.fps > 0)) {
+    throw std::invalid_argument(source + ": Songdo option fps = " + num(options.fps) +
+                                " Hz must be finite and > 0");
+  }
+  if (!std::isfinite(options.road_width) || options.road_width < 0) {
+    throw std::invalid_argument(source + ": Songdo option road_width = " + num(options.road_width) +
+                                " m must be finite and >= 0");
+  }
+  if (!std::isfinite(options.margin) || options.margin < 0) {
+    throw std::invalid_argument(source + ": Songdo option margin = " + num(options.margin) +
+                                " m must be finite and >= 0");
+  }
+
+  std::vector<std::string> header;
+  std::size_t header_line = 0;
+  std::size_t index[kNumCols];
+  std::map<int, Vehicle> vehicles;
+  std::set<std::string> sections;
+  std::size_t pos = 0, line_no = 0;
+  while (pos < text.size()) {
+    std::size_t end = text.find('\n', pos);
+    if (end == std::string::npos) end = text.size();
+    const std::string line = text.substr(pos, end - pos);
+    pos = end + 1;
+    ++line_no;
+    if (trim(line).empty()) continue;
+    auto fields = split_commas(line);
+    if (header.empty()) {
+      header = fields;
+      header_line = line_no;
+      if (!header.empty() && header.front().rfind("\xEF\xBB\xBF", 0) == 0) {
+        header.front().erase(0, 3);  // UTF-8 byte order mark
+      }
+      for (int c = 0; c < kNumCols; ++c) {
+        const auto it = std::find(header.begin(), header.end(), kColNames[c]);
+        if (it == header.end()) {
+          std::string have, need;
+          for (const auto& h : header) have += (have.empty() ? "" : ", ") + h;
+          for (const char* n : kColNames) need += (need.empty() ? "" : ", ") + std::string(n);
+          throw std::invalid_argument(where(source, line_no) + "missing required column '" +
+                                      kColNames[c] + "' (header: " + have + "; required: " + need +
+                                      ")");
+        }
+        if (std::find(it + 1, header.end(), kColNames[c]) != header.end()) {
+          throw std::invalid_argument(where(source, line_no) + "column '" + kColNames[c] +
+                                      "' appears twice");
+        }
+        index[c] = static_cast<std::size_t>(it - header.begin());
+      }
+      continue;
+    }
+    if (fields.size() != header.size()) {
+      throw std::invalid_argument(where(source, line_no) + std::to_string(fields.size()) +
+                                  " fields, header has " + std::to_string(header.size()));
+    }
+    const Fields f(fields, index, source, line_no);
+    if (!f.empty(kSection)) sections.insert(f.text(kSection));
+    if (f.text(kSection) != options.road_section) continue;
+    Row row;
+    row.id = static_cast<int>(f.integer(kId, std::numeric_limits<int>::min()));
+    row.frame = f.integer(kFrame, 0);
+    row.px = f.number(kX);
+    row.py = f.number(kY);
+    row.line = line_no;
+    Vehicle& v = vehicles[row.id];
+    if (!v.rows.empty() && row.frame <= v.rows.back().frame) {
+      f.fail(kFrame, std::to_string(row.frame) + " is not after frame " +
+                         std::to_string(v.rows.back().frame) + " on line " +
+                         std::to_string(v.rows.back().line) + " (vehicle " +
+                         std::to_string(row.id) + "); frames must be strictly increasing");
+    }
+    // Per-vehicle constants: the first non-empty value; later ones may jitter and are ignored.
+    if (!f.empty(kLength)) {
+      const double len = f.number(kLength);
+      if (!(len > 0)) f.fail(kLength, num(len) + " m is not > 0");
+      if (v.length == 0) v.length = len;
+    }
+    if (!f.empty(kWidth)) {
+      const double wid = f.number(kWidth);
+      if (!(wid > 0)) f.fail(kWidth, num(wid) + " m is not > 0");
+      if (v.width == 0) v.width = wid;
+    }
+    if (!f.empty(kClass)) {
+      const int cls = static_cast<int>(f.integer(kClass, 0));
+      if (v.cls < 0) v.cls = cls;
+    }
+    v.rows.push_back(row);
+  }
+  if (header.empty()) throw std::invalid_argument(source + ": empty file, expected a header line");
+
+  // Vehicles with fewer than 2 samples are dropped before the axis is fitted.
+  for (auto it = vehicles.begin(); it != vehicles.end();) {
+    if (it->second.rows.size() < 2)
+      it = vehicles.erase(it);
+    else
+      ++it;
+  }
+  if (vehicles.empty()) {
+    std::string have;
+    for (const auto& s : sections) have += (have.empty() ? "" : ", ") + s;
+    throw std::invalid_argument(where(source, header_line) +
+                                "column 'Road_Section': no vehicle "
+                                "with 2 or more samples in section '" +
+                                options.road_section + "' (sections: " + have + ")");
+  }
+
+  // Principal axis of the section's points.
+  double cx = 0, cy = 0;
+  std::size_t count = 0;
+  for (const auto& [id, v] : vehicles) {
+    for (const auto& r : v.rows) cx += r.px, cy += r.py, ++count;
+  }
+  cx /= static_cast<double>(count);
+  cy /= static_cast<double>(count);
+  double sxx = 0, sxy = 0, syy = 0, mx = 0, my = 0;
+  for (const auto& [id, v] : vehicles) {
+    for (const auto& r : v.rows) {
+      const double dx = r.px - cx, dy = r.py - cy;
+      sxx += dx * dx, sxy += dx * dy, syy += dy * dy;
+    }
+    mx += v.rows.back().px - v.rows.front().px;
+    my += v.rows.back().py - v.rows.front().py;
+  }
+  const double angle = 0.5 * std::atan2(2 * sxy, sxx - syy);
+  double ex = std::cos(angle), ey = std::sin(angle);
+  if (ex * mx + ey * my < 0) ex = -ex, ey = -ey;
+  const double nx = -ey, ny = ex;  // left of the direction of travel
+
+  double y_min = std::numeric_limits<double>::infinity();
+  double left = -std::numeric_limits<double>::infinity();
+  double right = std::numeric_limits<double>::infinity();
+  for (const auto& [id, v] : vehicles) {
+    const double half = (v.width > 0 ? v.width : 1.8) / 2;
+    for (const auto& r : v.rows) {
+      const double dx = r.px - cx, dy = r.py - cy;
+      const double along = dx * ex + dy * ey, across = dx * nx + dy * ny;
+      y_min = std::min(y_min, along);
+      left = std::max(left, across + half);
+      right = std::min(right, across - half);
+    }
+  }
+  const double left_edge = left + options.margin;
+
+  TrajectorySet set;
+  set.source = source;
+  set.road_width = options.road_width > 0 ? options.road_width : left - right + 2 * options.margin;
+  set.class_names = {"car", "bus", "truck", "motorcycle"};
+  for (const auto& [id, v] : vehicles) {
+    VehicleTrajectory out;
+    out.id = id;
+    out.length = v.length > 0 ? v.length : 4.5;
+    out.width = v.width > 0 ? v.width : 1.8;
+    out.vehicle_class = v.cls >= 0 ? v.cls : 0;
+    for (const auto& r : v.rows) {
+      const double dx = r.px - cx, dy = r.py - cy;
+      out.t.push_back(static_cast<double>(r.frame) / options.fps);
+      out.y.push_back(dx * ex + dy * ey - y_min);
+      out.x.push_back(left_edge - (dx * nx + dy * ny));
+      out.line.push_back(r.line);
+    }
+    set.vehicles.push_back(std::move(out));
+  }
+  estimate_velocities(set);
+  if (projection) {
+    *projection = SongdoProjection{cx, cy, ex, ey, nx, ny, y_min, left_edge};
+  }
+  return set;
+}
+
+TrajectorySet read_songdo(const std::filesystem::path& file, const SongdoOptions& options,
+                          SongdoProjection* projection) {
+  std::ifstream in(file, std::ios::binary);
+  if (!in) throw std::invalid_argument(file.string() + ": cannot open Songdo CSV");
+  std::ostringstream text;
+  text << in.rdbuf();
+  return parse_songdo(text.str(), file.string(), options, projection);
+}
+
+}  // namespace mast::fitting

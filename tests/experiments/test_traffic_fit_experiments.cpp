@@ -1,0 +1,160 @@
+// The shipped identification configs (experiments/traffic_fit/, issue 5 item 6) through the
+// `mast` program: real data runs with reports and figures, `mast fit traffic --json`, bad data
+// failing with file, line and column and leaving nothing behind, and the identifiability study.
+#include <gtest/gtest.h>
+#include <unistd.h>
+
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <nlohmann/json.hpp>
+
+#include "tests/support/run_mast.hpp"
+#include "tests/support/text_file.hpp"
+
+namespace fs = std::filesystem;
+using mast::testing::run_mast;
+using mast::testing::slurp;
+
+namespace {
+
+fs::path config(const std::string& name) {
+  return fs::path(MAST_SOURCE_DIR) / "experiments" / "traffic_fit" / (name + ".toml");
+}
+
+class TrafficFitRun : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    dir_ = fs::temp_directory_path() /
+           ("mast_fit_" + std::string(::testing::UnitTest::GetInstance()->current_test_info()->name()) + "_" +
+            std::to_string(::getpid()));
+    fs::remove_all(dir_);
+    fs::create_directories(dir_);
+  }
+  void TearDown() override { fs::remove_all(dir_); }
+
+  nlohmann::json run(const fs::path& cfg, const std::vector<std::string>& files) {
+    const fs::path out = dir_ / "out";
+    const auto r = run_mast("run " + cfg.string() + " --out " + out.string());
+    EXPECT_EQ(r.code, 0) << r.out;
+    for (const auto& f : files) EXPECT_TRUE(fs::exists(out / f)) << f;
+    return nlohmann::json::parse(slurp(out / "summary.json"));
+  }
+
+  fs::path dir_;
+};
+
+TEST_F(TrafficFitRun, RealFollowerReportsModelAndBothBaselines) {
+  const auto s = run(config("fcdata_follower"), {"predictions.csv", "rms_over_time.csv", "report.md",
+                                                 "trajectories.png", "rms_over_time.png"});
+  const auto& o = s["outputs"];
+  EXPECT_EQ(o["status"], "solved");
+  for (const char* p : {"k_y", "b_y", "g_y", "k_tilde"}) {
+    ASSERT_TRUE(o["estimate"].contains(p)) << p;
+    EXPECT_TRUE(o["estimate"][p]["stderr"].is_number()) << p;
+  }
+  ASSERT_EQ(o["windows"].size(), 2u);
+  const auto& cal = o["windows"][0];
+  const auto& val = o["windows"][1];
+  EXPECT_EQ(cal["role"], "calibration");
+  EXPECT_EQ(val["role"], "validation");
+  // Fitted on the calibration window, the model follows the leader far better than constant
+  // velocity, and its gap error there is in the range published for car-following fits.
+  EXPECT_LT(cal["model"]["y"]["rms_m"].get<double>(), 0.2 * cal["constant_velocity"]["y"]["rms_m"].get<double>());
+  EXPECT_LT(cal["model"]["gap_relative"].get<double>(), 0.29);
+  EXPECT_TRUE(cal["idm"]["gap_relative"].is_number());
+  EXPECT_TRUE(val["idm"]["gap_relative"].is_number());
+  // The derivative-free method reaches the same optimum with more evaluations.
+  const auto& cmp = o["compare_solver"];
+  EXPECT_NEAR(cmp["cost"].get<double>(), cmp["cost_main"].get<double>(), 1e-6 * cmp["cost_main"].get<double>());
+  EXPECT_GT(cmp["evaluations"].get<int>(), o["evaluations"].get<int>());
+}
+
+TEST_F(TrafficFitRun, SongdoDroneDataCalibratesAndValidates) {
+  const auto s = run(config("songdo_intersection"), {"predictions.csv", "report.md", "trajectories.png"});
+  const auto& o = s["outputs"];
+  EXPECT_EQ(o["status"], "solved");
+  ASSERT_EQ(o["windows"].size(), 2u);
+  for (const auto& w : o["windows"]) {
+    EXPECT_EQ(w["modelled"].get<int>(), 5) << w["name"];
+    EXPECT_GT(w["vehicles"].get<int>(), 5) << "other vehicles are replayed";
+  }
+  const auto& cal = o["windows"][0];
+  EXPECT_LT(cal["model"]["y"]["rms_m"].get<double>(), cal["constant_velocity"]["y"]["rms_m"].get<double>());
+  EXPECT_NE(slurp(dir_ / "out" / "report.md").find("constant-velocity"), std::string::npos);
+}
+
+TEST_F(TrafficFitRun, FitTrafficCommandPrintsEstimatesAndMetricsAsJson) {
+  const fs::path data = fs::path(MAST_SOURCE_DIR) / "experiments" / "traffic_fit" / "data" / "veh24.FCdata";
+  const auto r = run_mast("fit traffic --data " + data.string() + " --config " + config("fcdata_follower").string() +
+                              " --json",
+                          true);
+  ASSERT_EQ(r.code, 0) << r.err;
+  const auto j = nlohmann::json::parse(r.out);
+  EXPECT_TRUE(j["estimate"]["k_y"]["value"].is_number());
+  EXPECT_TRUE(j["estimate"]["k_y"]["stderr"].is_number());
+  EXPECT_EQ(j["inputs"]["data"]["file"], data.string());
+  EXPECT_TRUE(j["windows"][0]["constant_velocity"]["y"]["rms_m"].is_number());
+  EXPECT_TRUE(j["windows"][1]["idm"]["y_rms_m"].is_number());
+}
+
+// A CSV trajectory config around `csv`; runs it and expects exit 2 naming `where` and no output.
+class BadData : public TrafficFitRun {
+ protected:
+  void expect_rejected(const std::string& csv, const std::string& where, const std::string& column) {
+    std::ofstream(dir_ / "traj.csv") << csv;
+    std::ofstream(dir_ / "fit.toml") << R"([experiment]
+kind = "traffic_fit"
+[data]
+file = "traj.csv"
+format = "csv"
+road_width_m = 12.0
+[[calibration]]
+t0_s = 0.0
+duration_s = 0.2
+[fit]
+parameters = ["k_y"]
+)";
+    const fs::path out = dir_ / "out";
+    const auto r = run_mast("run " + (dir_ / "fit.toml").string() + " --out " + out.string());
+    EXPECT_EQ(r.code, 2) << r.out;
+    EXPECT_NE(r.out.find("traj.csv:" + where), std::string::npos) << r.out;
+    EXPECT_NE(r.out.find(column), std::string::npos) << r.out;
+    EXPECT_FALSE(fs::exists(out)) << "nothing may be written on failure";
+    const auto cli = run_mast("fit traffic --data " + (dir_ / "traj.csv").string() + " --config " +
+                              (dir_ / "fit.toml").string());
+    EXPECT_EQ(cli.code, 2) << cli.out;
+  }
+};
+
+TEST_F(BadData, VehicleWithOneSample) {
+  expect_rejected("id,t,x,y\n1,0,5,0\n1,0.1,5,1\n1,0.2,5,2\n2,0,8,20\n", "5", "t");
+}
+TEST_F(BadData, TimeGoingBackwards) {
+  expect_rejected("id,t,x,y\n1,0,5,0\n1,0.2,5,1\n1,0.1,5,2\n", "4", "t");
+}
+TEST_F(BadData, MissingColumn) { expect_rejected("id,t,x\n1,0,5\n1,0.1,5\n", "1", "'y'"); }
+TEST_F(BadData, NotANumber) {
+  expect_rejected("id,t,x,y\n1,0,5,0\n1,0.1,nan,1\n1,0.2,5,2\n", "3", "x");
+}
+
+TEST_F(TrafficFitRun, IdentifiabilityCoversTheTruthAndIsUnbiased) {
+  // 50 seeds (the acceptance's count) by default; the sanitizer leg runs fewer.
+  const char* env = std::getenv("MAST_TRAFFIC_FIT_SEEDS");
+  const int seeds = env ? std::atoi(env) : 50;
+  std::string text = slurp(config("identifiability"));
+  const std::string key = "seeds = 50";
+  ASSERT_NE(text.find(key), std::string::npos);
+  text.replace(text.find(key), key.size(), "seeds = " + std::to_string(seeds));
+  std::ofstream(dir_ / "ident.toml") << text;
+  const auto s = run(dir_ / "ident.toml", {"estimates.csv", "report.md", "estimates.png"});
+  const auto& o = s["outputs"];
+  EXPECT_EQ(o["solved"].get<int>(), seeds);
+  EXPECT_GE(o["coverage_2sigma"].get<double>(), 0.85);
+  EXPECT_TRUE(o["bias_below_one_stderr"].get<bool>());
+  // Longitudinal gains are well identified: each covers at least 85 % on its own.
+  for (const char* p : {"k_y", "b_y", "g_y"})
+    EXPECT_GE(o["parameters"][p]["coverage_2sigma"].get<double>(), 0.85) << p;
+}
+
+}  // namespace
