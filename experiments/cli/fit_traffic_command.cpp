@@ -9,16 +9,18 @@ namespace mast::experiments {
 
 CLI::App* add_fit_traffic_command(CLI::App& fit, FitTrafficArgs& args) {
   auto* t = fit.add_subcommand("traffic", "Lane-less traffic parameters from trajectories "
-                                          "(CSV id,t,x,y or the config's [data] format)");
+                                          "(--format csv: id,t,x,y; fcdata; songdo)");
   t->add_option("--data", args.data, "Trajectory file (replaces the config's [data] file)")->required();
   t->add_option("--config", args.config, "traffic_fit config (TOML): windows, parameters, solver")->required();
+  t->add_option("--format", args.format, "How to read FILE (default: the config's [data] format)")
+      ->check(CLI::IsMember({"csv", "fcdata", "songdo"}));
   t->add_flag("--json", args.json, "Print one JSON object");
   return t;
 }
 
 int run_fit_traffic_command(const FitTrafficArgs& args) {
   nlohmann::json inputs;
-  const ExperimentResult r = run_traffic_fit(args.config, args.data, &inputs);
+  const ExperimentResult r = run_traffic_fit(args.config, args.data, args.format, &inputs);
   const auto& o = r.outputs;
   if (args.json) {
     nlohmann::json out = o;

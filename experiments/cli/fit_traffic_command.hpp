@@ -1,7 +1,7 @@
 #pragma once
-// `mast fit traffic --data FILE --config FIT.toml [--json]`: identifies the lane-less model's
-// parameters from trajectories (docs/trajectory_schema.md; the config's [data] format says how
-// to read FILE) with the traffic_fit config FIT.toml (docs/traffic_identification.md), and
+// `mast fit traffic --data FILE --config FIT.toml [--format csv|fcdata|songdo] [--json]`: identifies the lane-less model's
+// parameters from trajectories (docs/trajectory_schema.md; FILE is read in --format, default
+// the config's [data] format) with the traffic_fit config FIT.toml (docs/traffic_identification.md), and
 // prints the estimates with standard errors, the calibration and validation errors, and those
 // of the constant-velocity and IDM baselines. Writes nothing.
 #include <CLI/CLI.hpp>
@@ -10,7 +10,7 @@
 namespace mast::experiments {
 
 struct FitTrafficArgs {
-  std::string data, config;
+  std::string data, config, format;
   bool json = false;
 };
 

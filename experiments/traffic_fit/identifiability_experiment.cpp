@@ -137,7 +137,7 @@ std::unique_ptr<Experiment> parse(const ConfigTable& root) {
   s.setup.fit_initial_state = study.boolean_or("fit_initial_state", true);
   if (s.setup.free.empty()) study.fail("parameters", "is empty: nothing to estimate");
   if (const auto start = root.optional_table("start")) {
-    s.setup.fixed = traffic_fit::read_parameter_values(*start);
+    s.setup.fixed = traffic_fit::read_parameter_values(start);
   } else {
     s.setup.fixed.gains = s.truth.options.gains;
     Eigen::VectorXd v = s.setup.fixed.as_vector();

@@ -28,19 +28,22 @@ std::vector<int> ids(const ConfigTable& t, const std::string& key) {
 
 }  // namespace
 
-problems::TrafficParameterValues read_parameter_values(const ConfigTable& t) {
+problems::TrafficParameterValues read_parameter_values(const std::optional<ConfigTable>& t) {
+  auto get = [&](const char* key, double fallback) {
+    return t ? t->number_or(key, fallback, Range::non_negative()) : fallback;
+  };
   problems::TrafficParameterValues v;
   auto& g = v.gains;
-  g.k_x = t.number_or("k_x", 0.6, Range::non_negative());
-  g.b_x = t.number_or("b_x", 1.4, Range::non_negative());
-  g.k_y = t.number_or("k_y", 0.4, Range::non_negative());
-  g.b_y = t.number_or("b_y", 1.2, Range::non_negative());
-  g.g_y = t.number_or("g_y_m", 5.0, Range::non_negative());
-  g.k_tilde = t.number_or("k_tilde_s", 0.0, Range::non_negative());
-  g.m = t.number_or("m_per_s", 0.0, Range::non_negative());
-  v.weight_exponent = t.number_or("weight_exponent", 1.0, Range::non_negative());
-  g.v_y0 = t.number_or("v_y0_mps", 10.0, Range::non_negative());
-  g.vx_smoothing = t.number_or("vx_smoothing_mps", 0.05, Range::non_negative());
+  g.k_x = get("k_x", 0.6);
+  g.b_x = get("b_x", 1.4);
+  g.k_y = get("k_y", 0.4);
+  g.b_y = get("b_y", 1.2);
+  g.g_y = get("g_y_m", 5.0);
+  g.k_tilde = get("k_tilde_s", 0.0);
+  g.m = get("m_per_s", 0.0);
+  v.weight_exponent = get("weight_exponent", 1.0);
+  g.v_y0 = get("v_y0_mps", 10.0);
+  g.vx_smoothing = get("vx_smoothing_mps", 0.05);
   return v;
 }
 
@@ -60,11 +63,17 @@ std::vector<problems::TrafficParameter> read_free_parameters(const ConfigTable& 
   return out;
 }
 
-TrafficFitConfig read_traffic_fit_config(const ConfigTable& root, const std::string& data_override) {
+TrafficFitConfig read_traffic_fit_config(const ConfigTable& root, const std::string& data_override,
+                                         const std::string& format_override) {
   TrafficFitConfig c;
   const ConfigTable data = root.table("data");
   std::string file = data.string("file");
   c.format = data.choice("format", {"csv", "fcdata", "songdo"});
+  if (!format_override.empty()) {
+    if (format_override != "csv" && format_override != "fcdata" && format_override != "songdo")
+      throw InputError("--format " + format_override + ": expected csv, fcdata or songdo");
+    c.format = format_override;
+  }
   std::filesystem::path path = std::filesystem::path(root.source_name()).parent_path() / file;
   if (!data_override.empty()) path = data_override;
   const double road_width = data.number_or("road_width_m", 0.0, Range::non_negative());
@@ -95,6 +104,8 @@ TrafficFitConfig read_traffic_fit_config(const ConfigTable& root, const std::str
     base.cones.aov_y = cases->number_or("aov_y_deg", 60.0, kAngle) * M_PI / 180;
     base.cones.aov_x = cases->number_or("aov_x_deg", 120.0, kAngle) * M_PI / 180;
     base.cones.range_y = cases->number_or("range_y_m", 100.0, Range::positive());
+    if (!std::isfinite(base.cones.range_y))
+      cases->fail("range_y_m", "must be finite: the pseudo-leader is placed beyond it");
     base.cones.range_x = cases->number_or("range_x_m", kInf, Range::positive());
     base.min_distance = cases->number_or("min_distance_m", 0.1, Range::positive());
     base.sigma_x = cases->number_or("sigma_x_m", 1.0, Range::positive());
@@ -143,7 +154,7 @@ TrafficFitConfig read_traffic_fit_config(const ConfigTable& root, const std::str
   c.idm = fit.boolean_or("idm", true);
   if (c.setup.free.empty() && !c.setup.fit_initial_state) fit.fail("parameters", "is empty: nothing to estimate");
   const auto start = root.optional_table("start");
-  c.setup.fixed = start ? read_parameter_values(*start) : problems::TrafficParameterValues{};
+  c.setup.fixed = read_parameter_values(start);
 
   nlohmann::json& in = c.inputs_json;
   in["data"] = {{"file", c.source}, {"format", c.format}, {"vehicles", set.vehicles.size()}};

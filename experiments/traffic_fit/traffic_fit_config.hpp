@@ -19,6 +19,7 @@
 // InputErrors raised while reading the config, so a bad run writes nothing.
 #include <cstdint>
 #include <nlohmann/json.hpp>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -42,11 +43,13 @@ struct TrafficFitConfig {
 };
 
 /// Reads the tables above; `data_override` (non-empty) replaces [data] file, relative to the
-/// working directory.
-TrafficFitConfig read_traffic_fit_config(const ConfigTable& root, const std::string& data_override);
+/// working directory, and `format_override` (non-empty) its format.
+TrafficFitConfig read_traffic_fit_config(const ConfigTable& root, const std::string& data_override,
+                                         const std::string& format_override = {});
 
-/// [start] into values (shared with the identifiability study).
-problems::TrafficParameterValues read_parameter_values(const ConfigTable& t);
+/// [start] into values, the defaults above where a key (or the table) is missing (shared with
+/// the identifiability study).
+problems::TrafficParameterValues read_parameter_values(const std::optional<ConfigTable>& t);
 /// [fit] parameters into the enum, failing at the key for an unknown or repeated name.
 std::vector<problems::TrafficParameter> read_free_parameters(const ConfigTable& fit);
 

@@ -283,6 +283,29 @@ class TrafficFitExperiment : public Experiment {
       for (const auto& l : losses) md << " " << l;
       md << ".\n";
     }
+    // Consolidated over the windows of each role as Table 8.1: (8.5) and (8.6) average the
+    // windows' values, (8.7) takes the largest.
+    md << "\n## Consolidated (Table 8.1: (8.5)-(8.6) averaged over the windows, (8.7) the largest)\n\n"
+          "| role | e_RMSC X (m) | e_RMSC Y (m) | avg abs X (m) | avg abs Y (m) | max abs X (m) | max abs Y (m) |\n"
+          "|---|---|---|---|---|---|---|\n";
+    for (const char* role : {"calibration", "validation"}) {
+      double rx = 0, ry = 0, ax = 0, ay = 0, mx = 0, my = 0;
+      int count = 0;
+      for (const auto& r : windows) {
+        if (r.role != role) continue;
+        ++count;
+        rx += r.model.x.rmsc, ry += r.model.y.rmsc, ax += r.model.x.avg_abs, ay += r.model.y.avg_abs;
+        mx = std::max(mx, r.model.x.max_abs), my = std::max(my, r.model.y.max_abs);
+      }
+      if (count == 0) continue;
+      rx /= count, ry /= count, ax /= count, ay /= count;
+      out["consolidated"][role] = {{"x", {{"rmsc_m", rx}, {"avg_abs_m", ax}, {"max_abs_m", mx}}},
+                                   {"y", {{"rmsc_m", ry}, {"avg_abs_m", ay}, {"max_abs_m", my}}},
+                                   {"windows", count}};
+      char line[256];
+      std::snprintf(line, sizeof line, "| %s | %.4f | %.4f | %.4f | %.4f | %.4f | %.4f |\n", role, rx, ry, ax, ay, mx, my);
+      md << line;
+    }
     out["windows"] = per_window;
     out["model_loses_to_cv"] = losses;
     result.tables = {{"predictions.csv", series}, {"rms_over_time.csv", rms}};
@@ -310,12 +333,12 @@ ExperimentKind traffic_fit_kind() {
 }
 
 ExperimentResult run_traffic_fit(const std::filesystem::path& config, const std::string& data,
-                                 nlohmann::json* inputs) {
+                                 const std::string& format, nlohmann::json* inputs) {
   const ConfigTable root = ConfigTable::load(config);
   const std::string kind = root.table("experiment").string("kind");
   if (kind != "traffic_fit")
     throw InputError(config.string() + ": experiment.kind = '" + kind + "', mast fit traffic needs 'traffic_fit'");
-  const auto c = tf::read_traffic_fit_config(root, data);
+  const auto c = tf::read_traffic_fit_config(root, data, format);
   if (inputs != nullptr) *inputs = c.inputs();
   return TrafficFitExperiment(c).run();
 }

@@ -18,9 +18,9 @@ ExperimentKind traffic_fit_kind();
 ExperimentKind traffic_identifiability_kind();
 
 /// `mast fit traffic`: the traffic_fit config at `config` with its [data] file replaced by
-/// `data` (any format the config names; empty keeps the config's). Returns the run's result
+/// `data` (empty keeps the config's), read as `format` (empty: the config's). Returns the run's result
 /// (outputs as in summary.json). Throws InputError for bad configs or data.
 ExperimentResult run_traffic_fit(const std::filesystem::path& config, const std::string& data,
-                                 nlohmann::json* inputs = nullptr);
+                                 const std::string& format = {}, nlohmann::json* inputs = nullptr);
 
 }  // namespace mast::experiments

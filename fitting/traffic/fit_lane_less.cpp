@@ -2,6 +2,7 @@
 
 #include <Eigen/Cholesky>
 #include <Eigen/LU>
+#include <Eigen/SVD>
 #include <algorithm>
 #include <cmath>
 #include <random>
@@ -81,6 +82,8 @@ WindowCase make_window_case(const TrajectorySet& set, const CaseOptions& o, cons
   const double t_end = o.t0 + static_cast<double>(K) * o.step;
   const double width = o.road_width > 0 ? o.road_width : set.road_width;
   if (!(width > 0)) fail("the road width is unknown (set road_width_m)");
+  // The pseudo-leader is put beyond every cone: that needs a finite range ahead.
+  if (!std::isfinite(o.cones.range_y)) fail("the cone range ahead (range_y_m) must be finite");
 
   WindowCase out;
   IdentificationCase& c = out.c;
@@ -100,6 +103,9 @@ WindowCase make_window_case(const TrajectorySet& set, const CaseOptions& o, cons
       out.dropped.push_back(v.id);
     }
   }
+  for (int id : o.replayed)
+    if (std::none_of(used.begin(), used.end(), [&](const VehicleTrajectory* v) { return v->id == id; }))
+      fail("replayed vehicle " + std::to_string(id) + " is not observed over the whole window");
   for (int id : o.modelled)
     if (std::none_of(used.begin(), used.end(), [&](const VehicleTrajectory* v) { return v->id == id; }))
       fail("modelled vehicle " + std::to_string(id) + " is not observed over the whole window");
@@ -146,7 +152,7 @@ WindowCase make_window_case(const TrajectorySet& set, const CaseOptions& o, cons
     }
     c.tracks.push_back(std::move(tr));
   }
-  c.leader_y0 = foremost + (std::isfinite(o.cones.range_y) ? o.cones.range_y + 1 : 1000.0);
+  c.leader_y0 = foremost + o.cones.range_y + 1;
   scenes.pop_back();  // graphs for steps 0..K-1
   c.graphs = problems::observed_graphs(scenes, o.step, o.cones, traffic::FreeVehicles::preferred_speed,
                                        c.leader_y0, 0.0, o.min_distance);
@@ -197,7 +203,10 @@ PredictionErrors prediction_errors(const IdentificationCase& c, const Eigen::Mat
         const auto& v0 = c.scene.vehicles[static_cast<std::size_t>(lead->from)];
         obs_lead = sim_lead = v0.y + v0.vy * static_cast<double>(k) * c.step;
       }
-      const double s_obs = obs_lead - c.observed_y(k, r), s_sim = sim_lead - y(k, r);
+      // Bumper to bumper, as the IDM's gap and Treiber's measure.
+      const double half = 0.5 * (c.scene.vehicles[static_cast<std::size_t>(c.modelled[static_cast<std::size_t>(r)])].length +
+                                 c.scene.vehicles[static_cast<std::size_t>(lead->from)].length);
+      const double s_obs = obs_lead - c.observed_y(k, r) - half, s_sim = sim_lead - y(k, r) - half;
       se += (s_sim - s_obs) * (s_sim - s_obs);
       so += s_obs * s_obs;
       ++p.gap_samples;
@@ -294,13 +303,16 @@ LaneLessEstimate fit_lane_less(const std::vector<IdentificationCase>& cases,
   }
   const double s2 = r.squaredNorm() / static_cast<double>(dof);
   e.residual_scale = std::sqrt(s2);
-  const Eigen::MatrixXd JtJ = J.transpose() * J;
-  const Eigen::FullPivLU<Eigen::MatrixXd> lu(JtJ);
-  if (!lu.isInvertible()) {
-    e.message = "J^T J is singular (a parameter does not influence the residuals): no standard errors";
+  // From the SVD of J (not the inverse of J^T J, which squares the condition number).
+  const Eigen::JacobiSVD<Eigen::MatrixXd> svd(J, Eigen::ComputeThinV);
+  const Eigen::VectorXd sv = svd.singularValues();
+  const double tol = sv.size() > 0 ? sv(0) * 1e-10 * static_cast<double>(std::max(J.rows(), J.cols())) : 0.0;
+  if (sv.size() == 0 || sv(sv.size() - 1) <= tol) {
+    e.message = "the residual Jacobian is rank deficient (a parameter does not influence the residuals): no standard errors";
     return e;
   }
-  const Eigen::MatrixXd cov = s2 * lu.inverse();
+  const Eigen::MatrixXd V = svd.matrixV();
+  const Eigen::MatrixXd cov = s2 * V * sv.cwiseInverse().cwiseAbs2().asDiagonal() * V.transpose();
   for (int a = 0; a < nf; ++a) e.stderrs(a) = std::sqrt(std::max(0.0, cov(a, a)));
   for (int a = 0; a < nf; ++a)
     for (int b = 0; b < nf; ++b) e.correlation(a, b) = cov(a, b) / (e.stderrs(a) * e.stderrs(b));

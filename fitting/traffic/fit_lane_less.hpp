@@ -34,19 +34,20 @@ struct CaseOptions {
   std::vector<int> modelled;  // if not empty: only these data ids are modelled, every other
                               // vehicle present over the window is replayed
   std::vector<int> only;    // if not empty: only these data ids take part (modelled or replayed)
-  traffic::ConeOptions cones;  // range_y bounds who sees whom; the pseudo-leader is put beyond
-                               // every range, so vehicles with nothing ahead drive at v_y0
+  traffic::ConeOptions cones;  // range_y (finite) bounds who sees whom; the pseudo-leader is
+                               // put beyond it, so vehicles with nothing ahead drive at v_y0
   double min_distance = 0.1;   // m
   double sigma_x = 1, sigma_y = 1;  // m, residual scales
 };
 
 /// The window as a case: positions on the grid t0 + k step by linear interpolation, the initial
 /// velocities from the data (or estimated), graphs observed at every step, the pseudo-leader
-/// out of range (range_y beyond the foremost position of the window; with an unbounded range_y
-/// it is placed at the foremost position plus 1 km). Vehicles not observed over the whole
+/// out of range (range_y + 1 m beyond the foremost position of the window; range_y must be
+/// finite). Vehicles not observed over the whole
 /// window are left out (listed in `dropped`). `data_id` maps case ids to data ids. Throws
-/// std::invalid_argument naming the source and the window when no vehicle is modelled, the
-/// window leaves the data, or a footprint is off the road (vehicle, time, position).
+/// std::invalid_argument naming the source and the window when no vehicle is modelled, an id of
+/// modelled, replayed or only is not observed throughout, the window leaves the data, range_y is
+/// not finite, or a footprint is off the road (vehicle, time, position).
 struct WindowCase {
   problems::IdentificationCase c;
   std::vector<int> data_id;   // case id -> data id
@@ -68,7 +69,8 @@ struct AxisErrors {
 
 struct PredictionErrors {
   AxisErrors x, y;
-  double gap_rms = 0;       // m, RMS error of the spacing to the leader in the observed graph
+  double gap_rms = 0;       // m, RMS error of the bumper-to-bumper gap to the vehicle leader
+                            // with the largest Y weight in the observed graph
   double gap_relative = 0;  // sqrt(sum (s_sim - s_obs)^2 / sum s_obs^2) (Treiber's measure)
   int gap_samples = 0;      // (vehicle, step) pairs with a vehicle leader
 };

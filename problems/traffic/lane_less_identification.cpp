@@ -2,6 +2,7 @@
 
 #include <cmath>
 #include <memory>
+#include <mutex>
 #include <sstream>
 #include <stdexcept>
 
@@ -201,6 +202,9 @@ template SimulatedPositions<nlp::AutoDiff> simulate_identification_case<nlp::Aut
 template SimulatedPositions<BoundedAutoDiff> simulate_identification_case<BoundedAutoDiff>(
     const IdentificationCase&, const traffic::LaneLessGains<BoundedAutoDiff>&, const BoundedAutoDiff&,
     const Eigen::Matrix<BoundedAutoDiff, Eigen::Dynamic, 1>&);
+template SimulatedPositions<SmallAutoDiff> simulate_identification_case<SmallAutoDiff>(
+    const IdentificationCase&, const traffic::LaneLessGains<SmallAutoDiff>&, const SmallAutoDiff&,
+    const Eigen::Matrix<SmallAutoDiff, Eigen::Dynamic, 1>&);
 
 int theta_size(const std::vector<IdentificationCase>& cases, const IdentificationSetup& s) {
   int n = static_cast<int>(s.free.size());
@@ -276,6 +280,9 @@ template Eigen::Matrix<nlp::AutoDiff, Eigen::Dynamic, 1> identification_residual
 template Eigen::Matrix<BoundedAutoDiff, Eigen::Dynamic, 1> identification_residuals<BoundedAutoDiff>(
     const std::vector<IdentificationCase>&, const IdentificationSetup&,
     const Eigen::Matrix<BoundedAutoDiff, Eigen::Dynamic, 1>&);
+template Eigen::Matrix<SmallAutoDiff, Eigen::Dynamic, 1> identification_residuals<SmallAutoDiff>(
+    const std::vector<IdentificationCase>&, const IdentificationSetup&,
+    const Eigen::Matrix<SmallAutoDiff, Eigen::Dynamic, 1>&);
 
 namespace {
 
@@ -294,8 +301,13 @@ Eigen::MatrixXd jacobian_with(const std::vector<IdentificationCase>& cases, cons
   if (residuals != nullptr) residuals->resize(r.size());
   for (Eigen::Index i = 0; i < r.size(); ++i) {
     if (residuals != nullptr) (*residuals)(i) = r(i).value();
-    if (r(i).derivatives().size() == n) J.row(i) = r(i).derivatives().transpose();
-    else J.row(i).setZero();
+    // Every residual is built from sized scalars; another size is a bug that would silently
+    // zero a row of the gradient and of J^T J.
+    if (r(i).derivatives().size() != n)
+      throw std::logic_error("identification: residual " + std::to_string(i) + " carries " +
+                             std::to_string(r(i).derivatives().size()) + " derivatives, expected " +
+                             std::to_string(n));
+    J.row(i) = r(i).derivatives().transpose();
   }
   return J;
 }
@@ -305,6 +317,7 @@ Eigen::MatrixXd jacobian_with(const std::vector<IdentificationCase>& cases, cons
 Eigen::MatrixXd identification_jacobian(const std::vector<IdentificationCase>& cases,
                                         const IdentificationSetup& s, const Eigen::VectorXd& theta,
                                         Eigen::VectorXd* residuals) {
+  if (theta.size() <= kSmallDerivatives) return jacobian_with<SmallAutoDiff>(cases, s, theta, residuals);
   return theta.size() <= kBoundedDerivatives ? jacobian_with<BoundedAutoDiff>(cases, s, theta, residuals)
                                              : jacobian_with<nlp::AutoDiff>(cases, s, theta, residuals);
 }
@@ -329,10 +342,9 @@ class SquaredError final : public nlp::CostTerm {
   }
 
   void gradient(nlp::Blocks x, int, Eigen::Ref<Eigen::VectorXd> grad) const override {
-    const Eigen::VectorXd theta = scale_.cwiseProduct(x[0]);
-    Eigen::VectorXd r;
-    const Eigen::MatrixXd J = identification_jacobian(*cases_, *setup_, theta, &r);
-    grad = scale_.cwiseProduct(J.transpose() * r);
+    std::lock_guard<std::mutex> lock(cache_mutex_);
+    update(x);
+    grad = scale_.cwiseProduct(J_.transpose() * r_);
   }
 
   // Gauss-Newton: J^T J, the Hessian without the second derivatives of the residuals (their
@@ -341,12 +353,27 @@ class SquaredError final : public nlp::CostTerm {
   // are strongly correlated).
   bool has_hessian() const override { return true; }
   void hessian(nlp::Blocks x, Eigen::Ref<Eigen::MatrixXd> h) const override {
-    const Eigen::VectorXd theta = scale_.cwiseProduct(x[0]);
-    const Eigen::MatrixXd J = identification_jacobian(*cases_, *setup_, theta) * scale_.asDiagonal();
-    h = J.transpose() * J;
+    std::lock_guard<std::mutex> lock(cache_mutex_);
+    update(x);
+    const Eigen::MatrixXd Js = J_ * scale_.asDiagonal();
+    h = Js.transpose() * Js;
   }
 
  private:
+  // Ipopt asks for the gradient and the Hessian at the same point: one forward pass serves both.
+  void update(nlp::Blocks x) const {
+    const Eigen::VectorXd theta = scale_.cwiseProduct(x[0]);
+    if (has_cache_ && theta == theta_) return;
+    J_ = identification_jacobian(*cases_, *setup_, theta, &r_);
+    theta_ = theta;
+    has_cache_ = true;
+  }
+
+  mutable std::mutex cache_mutex_;
+  mutable bool has_cache_ = false;
+  mutable Eigen::VectorXd theta_, r_;
+  mutable Eigen::MatrixXd J_;
+
   std::shared_ptr<const std::vector<IdentificationCase>> cases_;
   std::shared_ptr<const IdentificationSetup> setup_;
   Eigen::VectorXd scale_;
@@ -380,9 +407,12 @@ LaneLessIdentificationProblem lane_less_identification_problem(
   const Eigen::MatrixXd J = identification_jacobian(cases, s, start);
   LaneLessIdentificationProblem out;
   out.scale = Eigen::VectorXd::Ones(n);
+  // A column that is numerically zero (a parameter without influence here, e.g. the weight
+  // exponent when every list has one edge) keeps scale 1: 1/|col| would blow its steps up.
+  const double largest = J.colwise().norm().maxCoeff();
   for (int j = 0; j < n; ++j) {
-    const double norm2 = J.col(j).squaredNorm();
-    if (norm2 > 0 && std::isfinite(norm2)) out.scale(j) = 1 / std::sqrt(norm2);
+    const double norm = J.col(j).norm();
+    if (norm > 1e-8 * largest && std::isfinite(norm)) out.scale(j) = 1 / norm;
   }
   const Eigen::VectorXd inv = out.scale.cwiseInverse();
   out.problem.add_variables({"scaled_theta", lo.cwiseProduct(inv), hi.cwiseProduct(inv), start.cwiseProduct(inv)});

@@ -107,8 +107,12 @@ Eigen::VectorXd theta_start(const std::vector<IdentificationCase>& cases,
 /// Forward-mode scalar with derivative vectors on the stack, for up to kBoundedDerivatives
 /// unknowns (nlp::AutoDiff beyond).
 inline constexpr int kBoundedDerivatives = 48;
-using BoundedAutoDiff =
-    Eigen::AutoDiffScalar<Eigen::Matrix<double, Eigen::Dynamic, 1, 0, kBoundedDerivatives, 1>>;
+template <int Max>
+using BoundedAutoDiffOf = Eigen::AutoDiffScalar<Eigen::Matrix<double, Eigen::Dynamic, 1, 0, Max, 1>>;
+using BoundedAutoDiff = BoundedAutoDiffOf<kBoundedDerivatives>;
+/// For the common case of a few gains and no initial states: copies of 8 doubles, not 48.
+inline constexpr int kSmallDerivatives = 8;
+using SmallAutoDiff = BoundedAutoDiffOf<kSmallDerivatives>;
 
 /// Residuals of all cases stacked, for theta (any scalar).
 template <class Scalar>

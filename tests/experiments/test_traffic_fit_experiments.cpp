@@ -9,6 +9,9 @@
 #include <fstream>
 #include <nlohmann/json.hpp>
 
+#include "experiments/config/config_table.hpp"
+#include "experiments/traffic_fit/traffic_fit_config.hpp"
+#include "solvers/nlp/derivative_check.hpp"
 #include "tests/support/run_mast.hpp"
 #include "tests/support/text_file.hpp"
 
@@ -118,24 +121,59 @@ parameters = ["k_y"]
     const fs::path out = dir_ / "out";
     const auto r = run_mast("run " + (dir_ / "fit.toml").string() + " --out " + out.string());
     EXPECT_EQ(r.code, 2) << r.out;
-    EXPECT_NE(r.out.find("traj.csv:" + where), std::string::npos) << r.out;
+    EXPECT_NE(r.out.find("traj.csv:" + where + ":"), std::string::npos) << r.out;
     EXPECT_NE(r.out.find(column), std::string::npos) << r.out;
     EXPECT_FALSE(fs::exists(out)) << "nothing may be written on failure";
     const auto cli = run_mast("fit traffic --data " + (dir_ / "traj.csv").string() + " --config " +
-                              (dir_ / "fit.toml").string());
-    EXPECT_EQ(cli.code, 2) << cli.out;
+                                  (dir_ / "fit.toml").string() + " --format csv",
+                              true);
+    EXPECT_EQ(cli.code, 2) << cli.err;
+    EXPECT_TRUE(cli.out.empty()) << cli.out;
+    EXPECT_NE(cli.err.find("traj.csv:" + where + ":"), std::string::npos) << cli.err;
+    EXPECT_NE(cli.err.find(column), std::string::npos) << cli.err;
   }
 };
 
 TEST_F(BadData, VehicleWithOneSample) {
-  expect_rejected("id,t,x,y\n1,0,5,0\n1,0.1,5,1\n1,0.2,5,2\n2,0,8,20\n", "5", "t");
+  expect_rejected("id,t,x,y\n1,0,5,0\n1,0.1,5,1\n1,0.2,5,2\n2,0,8,20\n", "5", "column 'id'");
 }
 TEST_F(BadData, TimeGoingBackwards) {
-  expect_rejected("id,t,x,y\n1,0,5,0\n1,0.2,5,1\n1,0.1,5,2\n", "4", "t");
+  expect_rejected("id,t,x,y\n1,0,5,0\n1,0.2,5,1\n1,0.1,5,2\n", "4", "column 't'");
 }
 TEST_F(BadData, MissingColumn) { expect_rejected("id,t,x\n1,0,5\n1,0.1,5\n", "1", "'y'"); }
 TEST_F(BadData, NotANumber) {
-  expect_rejected("id,t,x,y\n1,0,5,0\n1,0.1,nan,1\n1,0.2,5,2\n", "3", "x");
+  expect_rejected("id,t,x,y\n1,0,5,0\n1,0.1,nan,1\n1,0.2,5,2\n", "3", "column 'x'");
+}
+
+// Acceptance: the exact gradient agrees with finite differences on every shipped case, with
+// every parameter free (v_y0 and the weight exponent included) and with fitted initial states.
+TEST(TrafficFitDerivatives, ExactGradientMatchesFiniteDifferencesOnEveryShippedCase) {
+  int checked = 0;
+  for (const auto& entry : fs::directory_iterator(fs::path(MAST_SOURCE_DIR) / "experiments" / "traffic_fit")) {
+    if (entry.path().extension() != ".toml") continue;
+    const auto root = mast::experiments::ConfigTable::load(entry.path());
+    if (root.table("experiment").string("kind") != "traffic_fit") continue;
+    auto c = mast::experiments::traffic_fit::read_traffic_fit_config(root, {});
+    std::vector<mast::problems::IdentificationCase> cases;
+    for (const auto& w : c.calibration) cases.push_back(w.c);
+    for (const auto& w : c.validation) cases.push_back(w.c);
+    for (bool initial_states : {false, true}) {
+      auto setup = c.setup;
+      setup.free.clear();
+      for (int i = 0; i < mast::problems::kTrafficParameters; ++i)
+        setup.free.push_back(static_cast<mast::problems::TrafficParameter>(i));
+      setup.fixed.gains.m = 0.1;  // the coupled term, smooth at eps = 0.05 m/s
+      setup.fixed.gains.k_tilde = 0.2;
+      setup.fit_initial_state = initial_states;
+      const auto p = mast::problems::lane_less_identification_problem(cases, setup);
+      mast::nlp::DerivativeCheckOptions o;
+      o.absolute_tolerance = 1e-6 * std::max(1.0, p.problem.cost(p.problem.initial_point()));
+      const auto report = mast::nlp::check_derivatives(p.problem, p.problem.initial_point(), o);
+      EXPECT_TRUE(report.ok()) << entry.path() << (initial_states ? " with initial states\n" : "\n") << report.to_string();
+      ++checked;
+    }
+  }
+  EXPECT_EQ(checked, 4);  // fcdata_follower and songdo_intersection, each twice
 }
 
 TEST_F(TrafficFitRun, IdentifiabilityCoversTheTruthAndIsUnbiased) {
@@ -150,6 +188,8 @@ TEST_F(TrafficFitRun, IdentifiabilityCoversTheTruthAndIsUnbiased) {
   const auto s = run(dir_ / "ident.toml", {"estimates.csv", "report.md", "estimates.png"});
   const auto& o = s["outputs"];
   EXPECT_EQ(o["solved"].get<int>(), seeds);
+  EXPECT_EQ(o["parameters"].size(), 5u);
+  if (seeds < 50) return;  // the sanitizer leg checks memory and behaviour, not statistics
   EXPECT_GE(o["coverage_2sigma"].get<double>(), 0.85);
   EXPECT_TRUE(o["bias_below_one_stderr"].get<bool>());
   // Longitudinal gains are well identified: each covers at least 85 % on its own.

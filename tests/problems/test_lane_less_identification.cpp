@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <utility>
 
 #include "dynamics/traffic/lane_less_simulation.hpp"
 #include "dynamics/traffic/random_traffic.hpp"
@@ -10,36 +11,15 @@
 #include "fitting/traffic/synthetic_traffic.hpp"
 #include "problems/traffic/lane_less_identification.hpp"
 #include "solvers/nlp/derivative_check.hpp"
+#include "tests/support/s3_scene.hpp"
 
 namespace {
 
 namespace tr = mast::dynamics::traffic;
 using mast::problems::TrafficParameter;
 
-// Five modelled cars and one replayed slow truck on a 12 m road, as case S3 of the thesis.
-tr::TrafficScene s3_scene() {
-  tr::TrafficScene s;
-  s.road.width = 12;
-  auto car = [](double x, double y, double vy, bool modelled = true) {
-    tr::Vehicle v;
-    v.x = x, v.y = y, v.vy = vy, v.modelled = modelled;
-    return v;
-  };
-  s.vehicles = {car(5.0, 70, 14), car(9.6, 45, 10, false), car(10.8, 26, 12), car(6.5, 31, 13),
-                car(3.0, 6, 13), car(8.0, 12, 12.5)};
-  s.vehicles[1].length = 8, s.vehicles[1].width = 2.5;
-  return s;
-}
-
-tr::LaneLessOptions s3_options() {
-  tr::LaneLessOptions o;
-  o.cones.aov_y = 30.0 * M_PI / 180;
-  o.gains.k_y = 0.4, o.gains.b_y = 1.2, o.gains.g_y = 5, o.gains.k_tilde = 0.3;
-  o.gains.k_x = 0.6, o.gains.b_x = 1.4, o.gains.m = 0.2, o.gains.v_y0 = 14;
-  o.duration = 15;
-  o.step = 0.1;
-  return o;
-}
+using mast::testing::s3_options;
+using mast::testing::s3_scene;
 
 TEST(LaneLessIdentification, ReproducesTheSimulationWithItsGraphs) {
   mast::fitting::SyntheticOptions no_noise;
@@ -89,6 +69,33 @@ TEST(LaneLessIdentification, ExactGradientMatchesFiniteDifferences) {
     const auto report = mast::nlp::check_derivatives(p.problem, p.problem.initial_point(), o);
     EXPECT_TRUE(report.ok()) << report.to_string();
     EXPECT_GT(report.entries_checked, 7);
+  }
+}
+
+// Three windows with fitted initial states: 8 + 3 x 20 = 68 unknowns, beyond the stack-sized
+// derivative vectors (heap AutoDiff path); and 9 (one window, all parameters but one, no
+// states) beyond the small ones.
+TEST(LaneLessIdentification, GradientMatchesFiniteDifferencesOnEveryDerivativePath) {
+  mast::fitting::SyntheticOptions noise;
+  tr::TrafficScene scene = s3_scene();
+  for (std::size_t i = 0; i < scene.vehicles.size(); ++i) scene.vehicles[i].vx = 0.05 * (static_cast<double>(i) + 1);
+  auto options = s3_options();
+  options.duration = 3;
+  std::vector<mast::problems::IdentificationCase> cases;
+  for (int k = 0; k < 3; ++k) {
+    noise.seed = static_cast<std::uint64_t>(k + 1);
+    cases.push_back(mast::fitting::synthetic_case(scene, {}, options, noise, "s3").c);
+  }
+  for (const auto& [n_cases, states] : {std::pair{3, true}, std::pair{1, false}}) {
+    auto setup = all_parameters(states);
+    setup.free.push_back(TrafficParameter::v_y0);
+    const std::vector<mast::problems::IdentificationCase> used(cases.begin(), cases.begin() + n_cases);
+    const auto p = mast::problems::lane_less_identification_problem(used, setup);
+    EXPECT_EQ(p.problem.num_variables(), states ? 9 + 3 * 20 : 9);
+    mast::nlp::DerivativeCheckOptions o;
+    o.absolute_tolerance = 1e-6 * std::max(1.0, p.problem.cost(p.problem.initial_point()));
+    const auto report = mast::nlp::check_derivatives(p.problem, p.problem.initial_point(), o);
+    EXPECT_TRUE(report.ok()) << report.to_string();
   }
 }
 
