@@ -15,6 +15,7 @@ packages=(
   libgtest-dev             # tests
   libbenchmark-dev         # benchmarks
   python3-matplotlib python3-numpy   # figures, drawn from the CSV results
+  clang                    # libFuzzer, for the fuzz run of the XBee frame decoder
 )
 SUDO=""
 if [ "$(id -u)" -ne 0 ]; then SUDO="sudo"; fi

@@ -3,6 +3,7 @@
 # a build with -fsanitize=address,undefined (any sanitizer report fails the run).
 #   bash scripts/test.sh            # both builds
 #   MAST_SKIP_SANITIZE=1 bash scripts/test.sh   # normal build only (quicker, for development)
+#   MAST_SKIP_FUZZ=1 skips the libFuzzer run of the frame decoder (scripts/fuzz.sh)
 # MAST_PROPERTY_CASES sets the number of random cases in property tests (default in the tests: 200).
 set -euo pipefail
 root="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
@@ -11,6 +12,11 @@ bash "$root/scripts/install-deps.sh"
 echo "== Release build and tests"
 bash "$root/scripts/build.sh" "$root/build" -DMAST_BUILD_TESTS=ON
 ctest --test-dir "$root/build" --output-on-failure --no-tests=error -j "$(nproc)"
+
+if [ "${MAST_SKIP_FUZZ:-0}" != "1" ]; then
+  echo "== Fuzzing the XBee frame decoder (libFuzzer, a fixed number of runs from a fixed seed)"
+  bash "$root/scripts/fuzz.sh" "$root/build-fuzz"
+fi
 
 if [ "${MAST_SKIP_SANITIZE:-0}" != "1" ]; then
   echo "== Sanitizer build (address, undefined) and tests"

@@ -141,7 +141,7 @@ class TrafficFitExperiment : public Experiment {
     out["residual_scale"] = e.residual_scale;
     if (!e.message.empty()) out["stderr_note"] = e.message;
     const Eigen::VectorXd all = e.values.as_vector();
-    for (int i = 0; i < problems::kTrafficParameterNames.size(); ++i)
+    for (int i = 0; i < problems::kTrafficParameters; ++i)
       out["parameters"][problems::kTrafficParameterNames[static_cast<std::size_t>(i)]] = all(i);
 
     // The derivative-free method on the same problem, for the record (fit time and evaluations
