@@ -1,8 +1,8 @@
-# Configs, runners, results and the `mast` command line. Uses every other folder.
+# Configs, runners, results (the library mast::experiments), the `mast` command line (cli/, the
+# program only) and the Python module (python/).
 file(GLOB_RECURSE MAST_EXPERIMENTS_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cpp)
-# The command line's own files (main, and the MPI-launched sweep) go into the program only, so
-# the library and its tests need no MPI.
-list(FILTER MAST_EXPERIMENTS_SOURCES EXCLUDE REGEX ".*/cli/(main|sweep_command|mpi_communicator)\\.cpp$")
+# The command line's files go into the program only, so the library needs neither CLI11 nor MPI.
+list(FILTER MAST_EXPERIMENTS_SOURCES EXCLUDE REGEX ".*/experiments/(cli|python)/.*")
 
 # The git revision is written at build time (not configure time) so provenance stays current.
 set(MAST_REVISION_CPP ${CMAKE_CURRENT_BINARY_DIR}/generated/revision.cpp)
@@ -12,14 +12,20 @@ add_custom_target(mast_revision
   BYPRODUCTS ${MAST_REVISION_CPP}
   COMMENT "Recording the git revision")
 
-add_library(mast_experiments STATIC ${MAST_EXPERIMENTS_SOURCES} ${MAST_REVISION_CPP})
+mast_add_library(mast_experiments experiments ${MAST_EXPERIMENTS_SOURCES} ${MAST_REVISION_CPP})
 add_dependencies(mast_experiments mast_revision)
-target_include_directories(mast_experiments PUBLIC ${MAST_ROOT})
-target_link_libraries(mast_experiments PUBLIC mast_fitting mast_problems
-  tomlplusplus::tomlplusplus nlohmann_json::nlohmann_json)
-target_compile_definitions(mast_experiments PRIVATE
-  MAST_VERSION="${PROJECT_VERSION}" MAST_SOURCE_DIR="${MAST_ROOT}")
+target_link_libraries(mast_experiments PUBLIC mast_fitting mast_problems nlohmann_json::nlohmann_json
+  PRIVATE tomlplusplus::tomlplusplus ${CMAKE_DL_LIBS})
+target_compile_definitions(mast_experiments PRIVATE MAST_LIB_TO_EXPERIMENTS="${MAST_LIB_TO_EXPERIMENTS}")
 
-add_executable(mast ${CMAKE_CURRENT_SOURCE_DIR}/cli/main.cpp ${CMAKE_CURRENT_SOURCE_DIR}/cli/sweep_command.cpp
-  ${CMAKE_CURRENT_SOURCE_DIR}/cli/mpi_communicator.cpp)
-target_link_libraries(mast PRIVATE mast_experiments CLI11::CLI11 MPI::MPI_CXX)
+if(MAST_BUILD_PROGRAM)
+  file(GLOB MAST_CLI_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/cli/*.cpp)
+  add_executable(mast ${MAST_CLI_SOURCES})
+  target_link_libraries(mast PRIVATE mast_experiments CLI11::CLI11 MPI::MPI_CXX)
+  # Built into the build tree's own folder; installed beside <libdir> with an $ORIGIN rpath.
+  set_target_properties(mast PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR})
+endif()
+
+if(MAST_BUILD_PYTHON)
+  add_subdirectory(python)
+endif()

@@ -5,8 +5,10 @@
 set -euo pipefail
 root="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
 out="${1:-$root/build-fuzz}"
-mkdir -p "$out/corpus"
+mkdir -p "$out/corpus" "$out/include"
+# Sources include "mast/<folder>/...": a mast/ folder that points at the source tree.
+ln -sfn "$root" "$out/include/mast"
 clang++ -std=c++20 -O1 -g -fsanitize=fuzzer,address,undefined -fno-sanitize-recover=all \
-  -I"$root" "$root/tests/fuzz/fuzz_xbee_frame.cpp" "$root/dynamics/protocol/xbee_frame.cpp" \
+  -I"$out/include" -I"$root" "$root/tests/fuzz/fuzz_xbee_frame.cpp" "$root/dynamics/protocol/xbee_frame.cpp" \
   -o "$out/fuzz_xbee_frame"
 "$out/fuzz_xbee_frame" -seed=1 -runs="${MAST_FUZZ_RUNS:-300000}" -max_len=128 "$out/corpus" 2>&1 | tail -n 3

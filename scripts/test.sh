@@ -11,7 +11,7 @@ bash "$root/scripts/install-deps.sh"
 
 echo "== Release build and tests"
 bash "$root/scripts/build.sh" "$root/build" -DMAST_BUILD_TESTS=ON
-# MAST_SUITE_TEST=full: the report test runs the whole shipped suite (issue 9), not two configs.
+# MAST_SUITE_TEST=full: the report test runs the whole shipped suite, not two configs.
 MAST_SUITE_TEST=full ctest --test-dir "$root/build" --output-on-failure --no-tests=error -j "$(nproc)"
 
 if [ "${MAST_SKIP_FUZZ:-0}" != "1" ]; then
@@ -22,7 +22,8 @@ fi
 if [ "${MAST_SKIP_SANITIZE:-0}" != "1" ]; then
   echo "== Sanitizer build (address, undefined) and tests"
   # Debug keeps Eigen's own assertions on; -O1 -g1 keeps the build and the run fast enough.
-  bash "$root/scripts/build.sh" "$root/build-asan" -DMAST_SANITIZE=ON -DMAST_BUILD_TESTS=ON -DMAST_BUILD_BENCHMARKS=OFF \
+  # No Python module here: an ASan-built extension would need the sanitizer runtime preloaded into python.
+  bash "$root/scripts/build.sh" "$root/build-asan" -DMAST_SANITIZE=ON -DMAST_BUILD_TESTS=ON -DMAST_BUILD_BENCHMARKS=OFF -DMAST_BUILD_PYTHON=OFF \
     -DCMAKE_BUILD_TYPE=Debug "-DCMAKE_CXX_FLAGS_DEBUG=-O1 -g1"
   export ASAN_OPTIONS="detect_leaks=1:abort_on_error=1:max_malloc_fill_size=0"
   export LSAN_OPTIONS="suppressions=$root/tests/sanitizer/lsan.supp"

@@ -1,4 +1,4 @@
-#include "solvers/library_versions.hpp"
+#include "mast/solvers/library_versions.hpp"
 
 #include <CGAL/version.h>
 #include <Eigen/Core>

@@ -6,7 +6,8 @@ foreach(folder solvers dynamics problems fitting experiments)
   file(GLOB MAST_TEST_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/${folder}/*.cpp)
   if(MAST_TEST_SOURCES)
     add_executable(test_${folder} ${MAST_TEST_SOURCES})
-    target_link_libraries(test_${folder} PRIVATE mast_experiments GTest::gtest GTest::gtest_main)
+    target_link_libraries(test_${folder} PRIVATE mast_experiments GTest::gtest GTest::gtest_main ${CMAKE_DL_LIBS})
+    target_include_directories(test_${folder} PRIVATE ${MAST_ROOT})  # tests/support/...
     target_compile_definitions(test_${folder} PRIVATE
       MAST_SOURCE_DIR="${MAST_ROOT}" MAST_BINARY="$<TARGET_FILE:mast>")
     gtest_discover_tests(test_${folder} DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600)
@@ -15,4 +16,21 @@ endforeach()
 
 if(MAST_BUILD_BENCHMARKS)
   add_subdirectory(benchmarks)
+endif()
+
+# An installed, relocated mast used from outside: a consumer CMake project, the program and the
+# Python module (tests/consumer/run_installed.sh). Needs everything built, so it runs last.
+# Not in a sanitizer build: the consumer, built without the sanitizer, could not link its libraries.
+if(NOT MAST_SANITIZE)
+add_test(NAME installed_mast COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/consumer/run_installed.sh
+  ${PROJECT_BINARY_DIR} ${PROJECT_BINARY_DIR}/installed-test)
+set_tests_properties(installed_mast PROPERTIES TIMEOUT 900)
+endif()
+
+# The Python module's tests (pytest, tests/python/), against the program of the same build.
+if(MAST_BUILD_PYTHON)
+  add_test(NAME python_module COMMAND ${MAST_PYTHON_EXECUTABLE} -m pytest ${CMAKE_CURRENT_SOURCE_DIR}/python
+    -q -p no:cacheprovider)
+  set_tests_properties(python_module PROPERTIES TIMEOUT 900
+    ENVIRONMENT "PYTHONPATH=${PROJECT_BINARY_DIR}/python;MAST_BINARY=$<TARGET_FILE:mast>;MPLBACKEND=Agg")
 endif()

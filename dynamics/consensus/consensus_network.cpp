@@ -1,4 +1,4 @@
-#include "dynamics/consensus/consensus_network.hpp"
+#include "mast/dynamics/consensus/consensus_network.hpp"
 
 #include <Eigen/Eigenvalues>
 #include <Eigen/SVD>

@@ -1,8 +1,8 @@
 #pragma once
 // The position-only consensus law of thesis 6.1 for n double-integrator agents, per axis:
 //   f_i = sum_j a_ij (p_j - p_i) - gamma v_i                                     (6.1)
-// with gamma > 0 the velocity DAMPING gain (the thesis calls it beta; errata 3: beta is an input
-// bound elsewhere). Closed loop per axis, state [p; v] (6.2):
+// with gamma > 0 the velocity DAMPING gain (the thesis calls it beta; errata 3 of docs/errata.md:
+// beta is an input bound elsewhere). Closed loop per axis, state [p; v] (6.2):
 //   alpha = [[0, I], [-L, -gamma I]].
 // Two interaction forms:
 //   laplacian:  L = D - A of the undirected graph (the thesis's analysis);
@@ -25,7 +25,7 @@
 #include <complex>
 #include <vector>
 
-#include "dynamics/graphs/communication_graph.hpp"
+#include "mast/dynamics/graphs/communication_graph.hpp"
 
 namespace mast::dynamics {
 

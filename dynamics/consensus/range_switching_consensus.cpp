@@ -1,13 +1,13 @@
-#include "dynamics/consensus/range_switching_consensus.hpp"
+#include "mast/dynamics/consensus/range_switching_consensus.hpp"
 
 #include <algorithm>
 #include <cmath>
 #include <sstream>
 #include <stdexcept>
 
-#include "dynamics/integrators/rk4.hpp"
-#include "dynamics/integrators/root_finding.hpp"
-#include "dynamics/integrators/scalar_value.hpp"
+#include "mast/dynamics/integrators/rk4.hpp"
+#include "mast/dynamics/integrators/root_finding.hpp"
+#include "mast/dynamics/integrators/scalar_value.hpp"
 
 namespace mast::dynamics {
 namespace {

@@ -1,6 +1,6 @@
 #pragma once
 // Consensus (6.1) in 2-D over a graph that switches with the agents' positions (thesis 6.1,
-// Experiment 3 of 6.3, Fig. 6.12-6.13; issue 4 item 3). Agents i and j are linked when
+// Experiment 3 of 6.3, Fig. 6.12-6.13). Agents i and j are linked when
 // ||p_i - p_j|| <= range (the thesis: 50 m). Both axes use the same graph:
 //   p_i' = v_i,   v_i' = u_i - gamma v_i,   u_i = -(L^sigma(t) p)_i,
 // with L of the chosen interaction form (the experiments use the centroid form).
@@ -28,8 +28,8 @@
 //
 // Records: the switching times with the links made and broken and the positions there; one
 // interval per graph with its dwell time and, from the state at its start, the limit Theorem 4
-// (errata 6) predicts for every agent if that graph were kept: the consensus point of the
-// agent's connected component. With a fixed graph and no saturation the prediction stays
+// (errata 6, docs/errata.md) predicts for every agent if that graph were kept: the consensus point
+// of the agent's connected component. With a fixed graph and no saturation the prediction stays
 // constant along the interval (w^T L = 0 makes w.(p + v / gamma) invariant), so its jumps at the
 // switches are the "kink in the consensus point" of Fig. 6.13 (under an active speed limit it
 // is what the unsaturated law would reach from there). The distinct graphs visited are
@@ -40,8 +40,8 @@
 #include <utility>
 #include <vector>
 
-#include "dynamics/consensus/consensus_network.hpp"
-#include "dynamics/graphs/communication_graph.hpp"
+#include "mast/dynamics/consensus/consensus_network.hpp"
+#include "mast/dynamics/graphs/communication_graph.hpp"
 
 namespace mast::dynamics {
 

@@ -1,12 +1,12 @@
-#include "dynamics/consensus/sampled_consensus.hpp"
+#include "mast/dynamics/consensus/sampled_consensus.hpp"
 
 #include <Eigen/Eigenvalues>
 #include <cmath>
 #include <stdexcept>
 #include <string>
 
-#include "dynamics/consensus/consensus_network.hpp"
-#include "dynamics/integrators/rk4.hpp"
+#include "mast/dynamics/consensus/consensus_network.hpp"
+#include "mast/dynamics/integrators/rk4.hpp"
 
 namespace mast::dynamics {
 namespace {

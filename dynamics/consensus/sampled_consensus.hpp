@@ -1,6 +1,6 @@
 #pragma once
-// Consensus (6.1) when positions are exchanged every h seconds and held between arrivals
-// (issue 4, item 4). Each agent damps with its own velocity continuously; the coupling term uses
+// Consensus (6.1) when positions are exchanged every h seconds and held between arrivals.
+// Each agent damps with its own velocity continuously; the coupling term uses
 // the positions of the last exchange:
 //   p' = v,   v' = -L p(t_k) - gamma v,   t in [t_k, t_k + h).
 // L is diagonalisable with real eigenvalues mu >= 0 for both interaction forms (the centroid form

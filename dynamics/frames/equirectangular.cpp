@@ -1,4 +1,4 @@
-#include "dynamics/frames/equirectangular.hpp"
+#include "mast/dynamics/frames/equirectangular.hpp"
 
 #include <cmath>
 #include <iomanip>
@@ -52,7 +52,7 @@ Geodetic EquirectangularProjection::to_geodetic(const Eigen::Vector3d& local) co
     throw std::invalid_argument("north offset x = " + num(local.x()) + " m gives latitude " +
                                 num(rad_to_deg(lat)) + " deg, outside [-90, 90] deg");
   }
-  const double dlon = local.y() / r_east_;  // errata 4: plus, the inverse of (4.2)
+  const double dlon = local.y() / r_east_;  // errata 4 (docs/errata.md): plus, the inverse of (4.2)
   if (std::abs(dlon) > std::numbers::pi) {
     throw std::invalid_argument("east offset y = " + num(local.y()) +
                                 " m exceeds half the parallel circle, " +

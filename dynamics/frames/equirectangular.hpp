@@ -1,6 +1,7 @@
 #pragma once
 // Equirectangular projection between GPS coordinates and the local-level frame {L} about a
-// reference point of the arena (thesis 4.2.4, equations (4.1)-(4.4) with errata 4).
+// reference point of the arena (thesis 4.2.4, equations (4.1)-(4.4) with errata 4 of
+// docs/errata.md).
 //
 // {L}: origin at the reference (lat*, lon*, h*), X north, Y east, Z up (thesis 3.1), metres.
 // The simulator's frame {S} of 4.2.4 has the same origin and axes, so physical units (GPS) and
@@ -19,7 +20,7 @@
 #include <Eigen/Core>
 #include <vector>
 
-#include "dynamics/frames/geodetic.hpp"
+#include "mast/dynamics/frames/geodetic.hpp"
 
 namespace mast::dynamics {
 

@@ -1,4 +1,4 @@
-#include "dynamics/frames/geodetic.hpp"
+#include "mast/dynamics/frames/geodetic.hpp"
 
 #include <cmath>
 #include <iomanip>

@@ -1,4 +1,4 @@
-#include "dynamics/graphs/communication_graph.hpp"
+#include "mast/dynamics/graphs/communication_graph.hpp"
 
 #include <algorithm>
 #include <cmath>

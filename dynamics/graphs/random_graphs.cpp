@@ -1,4 +1,4 @@
-#include "dynamics/graphs/random_graphs.hpp"
+#include "mast/dynamics/graphs/random_graphs.hpp"
 
 #include <stdexcept>
 #include <string>

@@ -2,7 +2,7 @@
 // Random connected graphs for property tests, generated families and benchmarks.
 #include <random>
 
-#include "dynamics/graphs/communication_graph.hpp"
+#include "mast/dynamics/graphs/communication_graph.hpp"
 
 namespace mast::dynamics {
 

@@ -1,7 +1,7 @@
 #pragma once
 // The continuous extension of one accepted Dormand-Prince step: the state at any t in the step
 // without new calls of f. Used for sampling, event location and Solution-independent replay.
-#include "dynamics/integrators/dormand_prince_tableau.hpp"
+#include "mast/dynamics/integrators/dormand_prince_tableau.hpp"
 
 namespace mast::dynamics {
 

@@ -13,10 +13,10 @@
 #include <type_traits>
 #include <vector>
 
-#include "dynamics/integrators/dense_output.hpp"
-#include "dynamics/integrators/integration_result.hpp"
-#include "dynamics/integrators/root_finding.hpp"
-#include "dynamics/integrators/scalar_value.hpp"
+#include "mast/dynamics/integrators/dense_output.hpp"
+#include "mast/dynamics/integrators/integration_result.hpp"
+#include "mast/dynamics/integrators/root_finding.hpp"
+#include "mast/dynamics/integrators/scalar_value.hpp"
 
 namespace mast::dynamics {
 

@@ -6,7 +6,7 @@
 #include <sstream>
 #include <stdexcept>
 
-#include "dynamics/integrators/integration_result.hpp"
+#include "mast/dynamics/integrators/integration_result.hpp"
 
 namespace mast::dynamics {
 

@@ -1,11 +1,11 @@
-#include "dynamics/protocol/consensus_cosimulation.hpp"
+#include "mast/dynamics/protocol/consensus_cosimulation.hpp"
 
 #include <algorithm>
 #include <limits>
 #include <sstream>
 #include <stdexcept>
 
-#include "dynamics/integrators/rk4.hpp"
+#include "mast/dynamics/integrators/rk4.hpp"
 
 namespace mast::dynamics::protocol {
 namespace {

@@ -1,5 +1,5 @@
 #pragma once
-// Co-simulation of the consensus law (6.1) over a packet network (issue 6, item 7): each agent
+// Co-simulation of the consensus law (6.1) over a packet network: each agent
 // knows its neighbours' positions only from the packets delivered to it, so the protocol, its
 // rate and its losses show up in the trajectories and in the time to consensus.
 //
@@ -29,14 +29,14 @@
 #include <cmath>
 #include <vector>
 
-#include "dynamics/consensus/consensus_network.hpp"
-#include "dynamics/protocol/packet_network.hpp"
+#include "mast/dynamics/consensus/consensus_network.hpp"
+#include "mast/dynamics/protocol/packet_network.hpp"
 
 namespace mast::dynamics::protocol {
 
 struct CosimOptions {
   InteractionForm form = InteractionForm::centroid;
-  double damping = 1;             // 1/s, gamma of (6.1) (errata 3: not "beta")
+  double damping = 1;             // 1/s, gamma of (6.1) (errata 3, docs/errata.md: not "beta")
   double duration = 0;            // s, required > 0
   double step = 0.01;             // s, longest integration step
   double window = 0.02;           // s, network window (positions held over it)

@@ -1,4 +1,4 @@
-#include "dynamics/protocol/csma_ca.hpp"
+#include "mast/dynamics/protocol/csma_ca.hpp"
 
 #include <algorithm>
 #include <cmath>

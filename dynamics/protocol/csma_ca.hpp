@@ -1,5 +1,5 @@
 #pragma once
-// The CSMA/CA baseline (issue 6, item 5): every agent broadcasts its position at a fixed rate
+// The CSMA/CA baseline: every agent broadcasts its position at a fixed rate
 // with unslotted IEEE 802.15.4 CSMA/CA (what the XBee uses) on the same RadioChannel as TDMA,
 // so the outage lengths the thesis cites for CSMA/CA (6.2: "up to 2 s", no bound on the delay)
 // can be measured against TDMA's guaranteed slots.
@@ -22,8 +22,8 @@
 #include <utility>
 #include <vector>
 
-#include "dynamics/protocol/packet_network.hpp"
-#include "dynamics/protocol/radio_channel.hpp"
+#include "mast/dynamics/protocol/packet_network.hpp"
+#include "mast/dynamics/protocol/radio_channel.hpp"
 
 namespace mast::dynamics::protocol {
 

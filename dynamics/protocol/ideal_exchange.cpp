@@ -1,4 +1,4 @@
-#include "dynamics/protocol/ideal_exchange.hpp"
+#include "mast/dynamics/protocol/ideal_exchange.hpp"
 
 #include <cmath>
 #include <sstream>

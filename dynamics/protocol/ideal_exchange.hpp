@@ -1,5 +1,5 @@
 #pragma once
-// An ideal periodic position exchange (issue 6, item 7): the reference the real protocols (TDMA,
+// An ideal periodic position exchange: the reference the real protocols (TDMA,
 // CSMA/CA) are compared against, and the network under which the co-simulation must reproduce
 // the sampled-data analysis of sampled_consensus.hpp.
 //
@@ -17,8 +17,8 @@
 #include <cmath>
 #include <optional>
 
-#include "dynamics/graphs/communication_graph.hpp"
-#include "dynamics/protocol/packet_network.hpp"
+#include "mast/dynamics/graphs/communication_graph.hpp"
+#include "mast/dynamics/protocol/packet_network.hpp"
 
 namespace mast::dynamics::protocol {
 

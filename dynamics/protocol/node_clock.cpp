@@ -1,4 +1,4 @@
-#include "dynamics/protocol/node_clock.hpp"
+#include "mast/dynamics/protocol/node_clock.hpp"
 
 #include <cmath>
 #include <limits>

@@ -3,8 +3,7 @@
 // "Node 0 broadcasts a synchronization packet which is received by Node 1 at t_1 and Node 2 at
 // t_2. Node 1 now sends its packet reception time ... repeated ten times. Node 2 uses these ten
 // time-stamps to calculate its local clock offset ... and correct for any clock drift";
-// re-synchronisation keeps "a sliding window average of the last ten" differences; issue 6
-// items 1-2).
+// re-synchronisation keeps "a sliding window average of the last ten" differences).
 //
 // A clock reads local(t) = t + offset + drift_ppm 1e-6 t for true time t; a reception
 // timestamp adds independent Gaussian jitter (the radio's interrupt latency). RBS removes the

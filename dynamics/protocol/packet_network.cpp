@@ -1,4 +1,4 @@
-#include "dynamics/protocol/packet_network.hpp"
+#include "mast/dynamics/protocol/packet_network.hpp"
 
 #include <algorithm>
 #include <cmath>

@@ -1,5 +1,5 @@
 #pragma once
-// What a communication protocol offers the agents above it (issue 6, items 6-7): advance the
+// What a communication protocol offers the agents above it: advance the
 // protocol through a window of true time with the agents' positions, and get back the data
 // packets delivered in it. TDMA (tdma_protocol.hpp), CSMA/CA (csma_ca.hpp) and an ideal
 // periodic exchange (ideal_exchange.hpp) implement it, so the consensus co-simulation and the
@@ -8,9 +8,10 @@
 // Agents are numbered 0..n-1: agent k is the thesis's node k+1 (node 0, TDMA's reference,
 // rides on agent 0 and is not an agent).
 //
-// The traffic log holds the counts of (6.5)-(6.8) and the distributions the issue asks for.
-// (6.6) with errata 10: eta_r,i = 1/(n-1) sum_{j != i} D_r,ij / D_t,j, where D_r,ij counts the
-// packets node i received FROM node j (the thesis writes D_r,i, every packet i received).
+// The traffic log holds the counts of (6.5)-(6.8) and the distributions of latencies and outages.
+// (6.6) with errata 10 (docs/errata.md): eta_r,i = 1/(n-1) sum_{j != i} D_r,ij / D_t,j, where
+// D_r,ij counts the packets node i received FROM node j (the thesis writes D_r,i, every packet i
+// received).
 #include <Eigen/Core>
 #include <string>
 #include <vector>

@@ -1,4 +1,4 @@
-#include "dynamics/protocol/radio_channel.hpp"
+#include "mast/dynamics/protocol/radio_channel.hpp"
 
 #include <algorithm>
 #include <cmath>

@@ -1,5 +1,5 @@
 #pragma once
-// The shared radio channel of the protocol simulators (issue 6, item 1): links from positions
+// The shared radio channel of the protocol simulators: links from positions
 // and a range, wall segments that cut the line of sight, scripted link cuts (Fig. 6.5's
 // obstacle as a time interval), per-packet loss from a Gilbert-Elliott chain per directed link
 // (independent loss is the one-state special case), transmission time from the frame length

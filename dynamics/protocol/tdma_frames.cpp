@@ -1,4 +1,4 @@
-#include "dynamics/protocol/tdma_frames.hpp"
+#include "mast/dynamics/protocol/tdma_frames.hpp"
 
 #include <algorithm>
 #include <cmath>

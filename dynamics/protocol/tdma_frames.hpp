@@ -1,5 +1,5 @@
 #pragma once
-// The TDMA schedule of thesis 6.2.1 simulated frame by frame in true time (issue 6, first part):
+// The TDMA schedule of thesis 6.2.1 simulated frame by frame in true time:
 // reference-broadcast synchronisation of nodes 2..n to node 1 (ten broadcasts of node 0), the
 // slot start, 20 ms slots in ascending node order, and re-synchronisation at the end of every
 // frame with a sliding window of ten. Each node starts its transmission when its own clock,
@@ -9,11 +9,12 @@
 // simulator); each collision is recorded with the two nodes' synchronisation errors, the guard
 // time and the frame.
 //
-// Not here yet (issue 6): links, losses, the contingency rules, CSMA/CA, co-simulation.
+// Not here: links, losses and the contingency rules (tdma_protocol.hpp), CSMA/CA (csma_ca.hpp),
+// co-simulation (consensus_cosimulation.hpp).
 #include <string>
 #include <vector>
 
-#include "dynamics/protocol/node_clock.hpp"
+#include "mast/dynamics/protocol/node_clock.hpp"
 
 namespace mast::dynamics::protocol {
 

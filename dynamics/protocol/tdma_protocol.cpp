@@ -1,4 +1,4 @@
-#include "dynamics/protocol/tdma_protocol.hpp"
+#include "mast/dynamics/protocol/tdma_protocol.hpp"
 
 #include <cmath>
 #include <deque>

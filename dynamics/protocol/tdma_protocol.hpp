@@ -1,6 +1,6 @@
 #pragma once
-// The TDMA protocol of thesis 6.2 as a discrete-event simulator on the shared radio channel
-// (issue 6, items 1-3): node 0 (the reference, on agent 0 beside node 1) and nodes 1..n.
+// The TDMA protocol of thesis 6.2 as a discrete-event simulator on the shared radio channel:
+// node 0 (the reference, on agent 0 beside node 1) and nodes 1..n.
 //
 // Setup (6.2.1): ten sync broadcasts of node 0 about 0.23 s apart (Table 6.1), each answered by
 // node 1's timestamp packet; a node that hears both of a pair adds (own stamp, node 1's stamp)
@@ -30,9 +30,9 @@
 #include <string>
 #include <vector>
 
-#include "dynamics/protocol/node_clock.hpp"
-#include "dynamics/protocol/packet_network.hpp"
-#include "dynamics/protocol/radio_channel.hpp"
+#include "mast/dynamics/protocol/node_clock.hpp"
+#include "mast/dynamics/protocol/packet_network.hpp"
+#include "mast/dynamics/protocol/radio_channel.hpp"
 
 namespace mast::dynamics::protocol {
 

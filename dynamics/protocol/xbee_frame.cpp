@@ -1,4 +1,4 @@
-#include "dynamics/protocol/xbee_frame.hpp"
+#include "mast/dynamics/protocol/xbee_frame.hpp"
 
 #include <cmath>
 #include <limits>

@@ -1,5 +1,5 @@
 #pragma once
-// XBee API frames as the TDMA protocol sends them (thesis 6.2.1, Fig. 6.4; issue 6 item 4):
+// XBee API frames as the TDMA protocol sends them (thesis 6.2.1, Fig. 6.4):
 //
 //   0x7E | length (2 bytes, big-endian) | frame data (length bytes) | checksum (1 byte)
 //

@@ -1,4 +1,4 @@
-#include "dynamics/quadrotor/quadrotor_controllers.hpp"
+#include "mast/dynamics/quadrotor/quadrotor_controllers.hpp"
 
 #include <algorithm>
 #include <cmath>

@@ -2,7 +2,7 @@
 // The nested loops of thesis 3.3 (Fig. 3.3). Angles in the commands are the THESIS's: pitch
 // theta_p drives +x (3.11), roll theta_r drives +y (3.12), yaw theta_y (see quadrotor_model.hpp
 // for how they map onto the model's Euler angles). Attitude commands are angles (rad), never
-// accelerations (errata 2); acceleration bounds are k_theta * beta elsewhere.
+// accelerations (errata 2, docs/errata.md); acceleration bounds are k_theta * beta elsewhere.
 //
 // Inner loops (run at the inner rate, onboard):
 //   attitude PD (3.7):  tau = J (kp (Theta* - Theta) - kd Theta'), with Theta' ~ body rates
@@ -17,7 +17,7 @@
 #include <limits>
 #include <vector>
 
-#include "dynamics/quadrotor/quadrotor_model.hpp"
+#include "mast/dynamics/quadrotor/quadrotor_model.hpp"
 
 namespace mast::dynamics {
 

@@ -22,7 +22,7 @@
 #include <cmath>
 #include <utility>
 
-#include "dynamics/quadrotor/quadrotor_parameters.hpp"
+#include "mast/dynamics/quadrotor/quadrotor_parameters.hpp"
 
 namespace mast::dynamics {
 

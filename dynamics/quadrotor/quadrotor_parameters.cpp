@@ -1,4 +1,4 @@
-#include "dynamics/quadrotor/quadrotor_parameters.hpp"
+#include "mast/dynamics/quadrotor/quadrotor_parameters.hpp"
 
 #include <cmath>
 #include <sstream>

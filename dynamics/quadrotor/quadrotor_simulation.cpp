@@ -1,10 +1,10 @@
-#include "dynamics/quadrotor/quadrotor_simulation.hpp"
+#include "mast/dynamics/quadrotor/quadrotor_simulation.hpp"
 
 #include <cmath>
 #include <stdexcept>
 #include <string>
 
-#include "dynamics/integrators/rk4.hpp"
+#include "mast/dynamics/integrators/rk4.hpp"
 
 namespace mast::dynamics {
 

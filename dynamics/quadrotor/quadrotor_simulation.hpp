@@ -8,14 +8,14 @@
 #include <functional>
 #include <vector>
 
-#include "dynamics/quadrotor/quadrotor_controllers.hpp"
+#include "mast/dynamics/quadrotor/quadrotor_controllers.hpp"
 
 namespace mast::dynamics {
 
 using QuadrotorState = Eigen::Matrix<double, 12, 1>;
 
 struct QuadrotorLoopRates {
-  double outer_hz = 100;   // the thesis's code ran its outer loop at 100 Hz (errata 12)
+  double outer_hz = 100;   // the thesis's code ran its outer loop at 100 Hz (errata 12, docs/errata.md)
   double inner_hz = 500;   // attitude/altitude loops (the Crazyflie's run at 500 Hz)
   int plant_substeps = 4;  // RK4 steps per inner period
 };

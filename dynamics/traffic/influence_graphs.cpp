@@ -1,5 +1,5 @@
-#include "dynamics/traffic/influence_graphs.hpp"
-#include "dynamics/traffic/sorted_order.hpp"
+#include "mast/dynamics/traffic/influence_graphs.hpp"
+#include "mast/dynamics/traffic/sorted_order.hpp"
 
 #include <algorithm>
 #include <cmath>

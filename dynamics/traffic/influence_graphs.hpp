@@ -1,6 +1,6 @@
 #pragma once
 // Influence graphs of lane-less traffic: Algorithm 7.2.1 and its lateral counterpart (thesis
-// 7.1-7.2, 8.1; issue 7 item 3).
+// 7.1-7.2, 8.1).
 //
 // Longitudinal (Y). Nodes: the pseudo-leader a_0^y (a line across the road at leader_y moving
 // at the preferred speed) and the vehicles, modelled or not. Vehicle j is seen by i when j is
@@ -33,8 +33,8 @@
 #include <cmath>
 #include <vector>
 
-#include "dynamics/traffic/traffic_scene.hpp"
-#include "dynamics/traffic/visibility_cones.hpp"
+#include "mast/dynamics/traffic/traffic_scene.hpp"
+#include "mast/dynamics/traffic/visibility_cones.hpp"
 
 namespace mast::dynamics::traffic {
 

@@ -1,4 +1,4 @@
-#include "dynamics/traffic/lane_less_model.hpp"
+#include "mast/dynamics/traffic/lane_less_model.hpp"
 
 namespace mast::dynamics::traffic {
 

@@ -1,17 +1,17 @@
 #pragma once
-// The lane-less traffic models, written once (thesis 7.3, 8.2; issue 7 item 4), templated on the
+// The lane-less traffic models, written once (thesis 7.3, 8.2), templated on the
 // scalar so that the simulation, the identification NLP (AutoDiffScalar) and the tests share it.
 //
 // For a modelled vehicle i with Y neighbours N_i^y and X neighbours N_i^x (influence_graphs):
 //   y_i'' = sum_{j in N_i^y} w_ij (k_y (y_j - y_i) + b_y (v_yj - v_yi)) - k_y (g_y + k~ v_yi)
 //           - m |v_xi|
 //   x_i'' = sum_{j in N_i^x} w_ij (k_x (x_j - x_i) + b_x (v_xj - v_xi))
-// This is the matrix form (7.2) (errata 7: (7.1) garbles the signs; at rest each vehicle sits
-// g_y + k~ v_y0 behind the weighted average of its neighbours), (7.4), the coupled model (7.5)
-// with m > 0, and the switched heterogeneous model (8.2) with k~ = 0, neighbours from M and
-// M-bar and the clean gap term -k_y g_y (errata 8). Every Y weight sum is 1, so the gap term
-// is -k_y g_y once per vehicle. Neighbour kPseudoLeader is a_0^y (y = leader_y, v = v_y0);
-// kLeftEdge / kRightEdge are the road edges (x = 0 / width, v = 0).
+// This is the matrix form (7.2) (errata 7 of docs/errata.md: (7.1) garbles the signs; at rest
+// each vehicle sits g_y + k~ v_y0 behind the weighted average of its neighbours), (7.4), the
+// coupled model (7.5) with m > 0, and the switched heterogeneous model (8.2) with k~ = 0,
+// neighbours from M and M-bar and the clean gap term -k_y g_y (errata 8). Every Y weight sum
+// is 1, so the gap term is -k_y g_y once per vehicle. Neighbour kPseudoLeader is a_0^y
+// (y = leader_y, v = v_y0); kLeftEdge / kRightEdge are the road edges (x = 0 / width, v = 0).
 // A free vehicle (no path from a_0^y, FreeVehicles::preferred_speed) has no Y neighbours and
 // y_i'' = b_y (v_y0 - v_yi) - m |v_xi|.
 //
@@ -20,8 +20,8 @@
 #include <cmath>
 #include <vector>
 
-#include "dynamics/traffic/influence_graphs.hpp"
-#include "dynamics/traffic/traffic_scene.hpp"
+#include "mast/dynamics/traffic/influence_graphs.hpp"
+#include "mast/dynamics/traffic/traffic_scene.hpp"
 
 namespace mast::dynamics::traffic {
 

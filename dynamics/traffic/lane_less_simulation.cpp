@@ -1,11 +1,11 @@
-#include "dynamics/traffic/lane_less_simulation.hpp"
+#include "mast/dynamics/traffic/lane_less_simulation.hpp"
 
 #include <algorithm>
 #include <cmath>
 #include <sstream>
 #include <stdexcept>
 
-#include "dynamics/integrators/rk4.hpp"
+#include "mast/dynamics/integrators/rk4.hpp"
 
 
 namespace mast::dynamics::traffic {

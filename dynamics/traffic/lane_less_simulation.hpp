@@ -1,6 +1,6 @@
 #pragma once
 // Simulation of lane-less traffic with influence graphs rebuilt as the vehicles move (thesis
-// 8.2; issue 7 item 4).
+// 8.2).
 //
 // Every `step` seconds the cones and Algorithm 7.2.1 are recomputed from the current positions
 // (modelled vehicles from the state, unmodelled ones from their tracks); in between the graph
@@ -18,10 +18,10 @@
 #include <limits>
 #include <vector>
 
-#include "dynamics/traffic/influence_graphs.hpp"
-#include "dynamics/traffic/lane_less_model.hpp"
-#include "dynamics/traffic/traffic_scene.hpp"
-#include "dynamics/traffic/visibility_cones.hpp"
+#include "mast/dynamics/traffic/influence_graphs.hpp"
+#include "mast/dynamics/traffic/lane_less_model.hpp"
+#include "mast/dynamics/traffic/traffic_scene.hpp"
+#include "mast/dynamics/traffic/visibility_cones.hpp"
 
 namespace mast::dynamics::traffic {
 

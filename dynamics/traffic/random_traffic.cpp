@@ -1,4 +1,4 @@
-#include "dynamics/traffic/random_traffic.hpp"
+#include "mast/dynamics/traffic/random_traffic.hpp"
 
 #include <algorithm>
 #include <cmath>

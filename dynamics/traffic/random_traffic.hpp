@@ -3,7 +3,7 @@
 // so that a seed gives the same scene everywhere.
 #include <cstdint>
 
-#include "dynamics/traffic/traffic_scene.hpp"
+#include "mast/dynamics/traffic/traffic_scene.hpp"
 
 namespace mast::dynamics::traffic {
 

@@ -1,4 +1,4 @@
-#include "dynamics/traffic/traffic_scene.hpp"
+#include "mast/dynamics/traffic/traffic_scene.hpp"
 
 #include <algorithm>
 #include <cmath>

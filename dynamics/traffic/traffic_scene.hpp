@@ -1,5 +1,5 @@
 #pragma once
-// Road and vehicles of the lane-less traffic model (thesis 7.2, 8.1; issue 7 item 1).
+// Road and vehicles of the lane-less traffic model (thesis 7.2, 8.1).
 //
 // Frame: Y along the road (direction of travel), X across it, the left edge at x = 0 and the
 // right edge at x = width (the road boundaries a_0^x and a_{n+1}^x of 7.2.2). A vehicle is an

@@ -1,5 +1,5 @@
 #pragma once
-// Visibility cones of lane-less traffic (thesis 7.2.1-7.2.2, Fig. 7.1-7.2; issue 7 item 2).
+// Visibility cones of lane-less traffic (thesis 7.2.1-7.2.2, Fig. 7.1-7.2).
 //
 // Each modelled driver has one cone ahead (for longitudinal motion) and one to each side (for
 // lateral motion). A cone is the triangle with its apex at the driver's viewpoint, its axis
@@ -32,7 +32,7 @@
 #include <limits>
 #include <vector>
 
-#include "dynamics/traffic/traffic_scene.hpp"
+#include "mast/dynamics/traffic/traffic_scene.hpp"
 
 namespace mast::dynamics::traffic {
 

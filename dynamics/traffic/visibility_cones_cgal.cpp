@@ -14,8 +14,8 @@
 #include <stdexcept>
 #include <tuple>
 
-#include "dynamics/traffic/sorted_order.hpp"
-#include "dynamics/traffic/visibility_cones.hpp"
+#include "mast/dynamics/traffic/sorted_order.hpp"
+#include "mast/dynamics/traffic/visibility_cones.hpp"
 
 namespace mast::dynamics::traffic {
 

@@ -7,7 +7,7 @@
 #include <nlohmann/json.hpp>
 #include <string>
 
-#include "problems/dwell_time/dwell_time_certificate.hpp"
+#include "mast/problems/dwell_time/dwell_time_certificate.hpp"
 
 namespace mast::experiments {
 
@@ -19,9 +19,5 @@ struct CertifyArgs {
 CLI::App* add_certify_command(CLI::App& app, CertifyArgs& args);
 /// Exit code: 0 certified, 2 bad input (the message names file:line and key).
 int run_certify_command(const CertifyArgs& args);
-
-/// The JSON of a certificate: keys morse, lyapunov, lmi, common_lyapunov, lower_bound, witness,
-/// status (null where not computed), dwell_time, best, skipped and per-mode details.
-nlohmann::json certificate_json(const problems::ModeFamily& family, const problems::DwellTimeCertificate& c);
 
 }  // namespace mast::experiments

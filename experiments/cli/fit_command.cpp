@@ -1,12 +1,13 @@
-#include "experiments/cli/fit_command.hpp"
+#include "mast/experiments/cli/fit_command.hpp"
 
 #include <iostream>
 #include <nlohmann/json.hpp>
 #include <numbers>
 #include <stdexcept>
 
-#include "fitting/data/flight_log.hpp"
-#include "fitting/k_theta/fit_k_theta.hpp"
+#include "mast/experiments/config/config_error.hpp"
+#include "mast/fitting/data/flight_log.hpp"
+#include "mast/fitting/k_theta/fit_k_theta.hpp"
 
 namespace mast::experiments {
 namespace {
@@ -59,8 +60,7 @@ int run_fit_command(const FitArgs& args) {
   try {
     log = fitting::read_flight_log(args.log);
   } catch (const std::invalid_argument& e) {
-    std::cerr << "mast: " << e.what() << "\n";
-    return 2;
+    throw InputError(e.what());
   }
   const std::string axes = args.axis.empty() ? "xy" : args.axis;
   nlohmann::json out = nlohmann::json::object();
@@ -70,8 +70,7 @@ int run_fit_command(const FitArgs& args) {
     try {
       e = fitting::fit_k_theta(axis_data(log, axis), args.solver);
     } catch (const std::invalid_argument& err) {
-      std::cerr << "mast: " << args.log << ": axis " << axis << ": " << err.what() << "\n";
-      return 2;
+      throw InputError(args.log + ": axis " + std::string(1, axis) + ": " + err.what());
     }
     ok = ok && e.success();
     const auto j = to_json(axis, e);

@@ -1,9 +1,9 @@
-#include "experiments/cli/fit_traffic_command.hpp"
+#include "mast/experiments/cli/fit_traffic_command.hpp"
 
 #include <iomanip>
 #include <iostream>
 
-#include "experiments/traffic_fit/traffic_fit_kinds.hpp"
+#include "mast/experiments/traffic_fit/traffic_fit_kinds.hpp"
 
 namespace mast::experiments {
 

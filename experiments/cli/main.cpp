@@ -1,17 +1,25 @@
-// The `mast` command line. Exit codes: 0 success, 1 a run or solve that failed, 2 bad input.
+// The `mast` command line. Exit codes (exit_status.hpp): 0 success, 1 a run, check or solve
+// that failed, 2 bad input, 3 a file that cannot be read or written, 4 an internal error.
+// --json (on every subcommand) prints results and errors as JSON on stdout; --quiet drops the
+// progress and "ok" lines.
 #include <CLI/CLI.hpp>
+#include <filesystem>
 #include <iostream>
+#include <thread>
 
-#include "experiments/cli/certify_command.hpp"
-#include "experiments/cli/fit_command.hpp"
-#include "experiments/cli/fit_traffic_command.hpp"
-#include "experiments/cli/mintime_command.hpp"
-#include "experiments/cli/sweep_command.hpp"
-#include "experiments/config/config_error.hpp"
-#include "experiments/results/provenance.hpp"
-#include "experiments/runner/list_configs.hpp"
-#include "experiments/runner/run_config.hpp"
-#include "experiments/runner/suite.hpp"
+#include "mast/experiments/cli/certify_command.hpp"
+#include "mast/experiments/cli/exit_status.hpp"
+#include "mast/experiments/cli/fit_command.hpp"
+#include "mast/experiments/cli/fit_traffic_command.hpp"
+#include "mast/experiments/cli/mintime_command.hpp"
+#include "mast/experiments/cli/sweep_command.hpp"
+#include "mast/experiments/config/config_error.hpp"
+#include "mast/experiments/results/provenance.hpp"
+#include "mast/experiments/runner/list_configs.hpp"
+#include "mast/experiments/runner/run_config.hpp"
+#include "mast/experiments/results/output_directory.hpp"
+#include "mast/experiments/runner/suite.hpp"
+#include "mast/experiments/sweep/toml_override.hpp"
 
 namespace ex = mast::experiments;
 
@@ -21,6 +29,12 @@ int main(int argc, char** argv) {
   app.require_subcommand(0, 1);
   bool show_version = false;
   app.add_flag("--version", show_version, "Print the version and git revision");
+  // Given before or after the subcommand (fallthrough); subcommands with their own --json keep it.
+  bool json = false, quiet = false;
+  app.add_flag("--json", json, "Print results, and errors, as one JSON object on stdout");
+  app.add_flag("--quiet", quiet, "No progress and no 'ok' lines (errors and warnings still go to stderr)");
+  app.fallthrough();
+  const int cores = static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
 
   std::string config_path, out_dir;
   bool no_plot = false;
@@ -28,6 +42,10 @@ int main(int argc, char** argv) {
   run->add_option("config", config_path, "Experiment config (TOML)")->required();
   run->add_option("--out", out_dir, "Output folder (default: results/<config name>)");
   run->add_flag("--no-plot", no_plot, "Skip the plotting step");
+  std::vector<std::string> overrides;
+  run->add_option("--set", overrides,
+                  "Override a config key, KEY=VALUE (repeatable; dotted keys, [i] for array elements, "
+                  "as in sweep files); the results keep the config as run");
 
   std::string validate_path;
   auto* validate = app.add_subcommand("validate", "Check a config without running it");
@@ -47,6 +65,7 @@ int main(int argc, char** argv) {
   auto* certify = ex::add_certify_command(app, certify_args);
 
   ex::SweepArgs sweep_args;
+  sweep_args.threads = cores;
   auto* sweep = ex::add_sweep_command(app, sweep_args);
 
   ex::SuiteOptions suite_options;
@@ -54,7 +73,9 @@ int main(int argc, char** argv) {
   bool suite_no_plot = false;
   auto* suite = app.add_subcommand("suite", "Run every shipped config and sweep; write an index report (index.md)");
   suite->add_option("--out", suite_out, "Output folder (default: results)");
-  suite->add_option("--threads", suite_options.threads, "Configs run at once")->check(CLI::Range(1, 1024));
+  suite_options.threads = cores;
+  suite->add_option("--threads", suite_options.threads, "Configs run at once (default: the number of cores)")
+      ->check(CLI::Range(1, 1024));
   suite->add_option("--only", suite_options.only, "Run only configs whose path contains one of these");
   suite->add_flag("--no-plot", suite_no_plot, "Skip the plotting steps");
 
@@ -65,53 +86,101 @@ int main(int argc, char** argv) {
   } catch (const CLI::CallForAllHelp& e) {
     return app.exit(e);
   } catch (const CLI::ParseError& e) {
-    std::cerr << "mast: " << e.what() << "\n";
-    return 2;
+    return ex::report_error(json, ex::exit_bad_input, e.what());
   }
+  json = json || mintime_args.json || fit_args.json || fit_traffic_args.json || certify_args.json;
+  mintime_args.json = fit_args.json = fit_traffic_args.json = certify_args.json = json;
 
   try {
     if (show_version) {
-      std::cout << "mast " << ex::mast_version() << " (git " << ex::git_revision() << ")\n";
-      return 0;
+      if (json) {
+        std::cout << nlohmann::json{{"version", ex::mast_version()}, {"git_revision", ex::git_revision()}}.dump() << "\n";
+      } else {
+        std::cout << "mast " << ex::mast_version() << " (git " << ex::git_revision() << ")\n";
+      }
+      return ex::exit_ok;
     }
     if (*run) {
-      ex::LoadedConfig loaded = ex::load_config(config_path);
+      ex::LoadedConfig loaded;
+      if (overrides.empty()) {
+        loaded = ex::load_config(config_path);
+      } else {
+        const auto text = ex::read_file(config_path);
+        if (!text) throw ex::InputError(config_path + ": cannot open config file");
+        std::vector<std::pair<std::string, nlohmann::json>> values;
+        for (const auto& o : overrides) values.push_back(ex::parse_key_value(o));
+        loaded = ex::load_config_text(ex::override_toml(*text, config_path, values), config_path);
+      }
       ex::RunOptions options;
       options.out = out_dir;
       options.plot = !no_plot;
-      return ex::run_config(loaded, options).success ? 0 : 1;
+      options.quiet = quiet || json;
+      const ex::RunOutcome r = ex::run_config(loaded, options);
+      if (json) {
+        std::cout << nlohmann::json{{"success", r.success}, {"status", r.status}, {"kind", loaded.kind->name},
+                                    {"out", r.out.string()}}
+                         .dump()
+                  << "\n";
+      }
+      return r.success ? ex::exit_ok : ex::exit_failed;
     }
     if (*validate) {
       ex::LoadedConfig loaded = ex::load_config(validate_path);
-      std::cout << validate_path << ": valid " << loaded.kind->name << " config\n";
-      return 0;
+      if (json) {
+        std::cout << nlohmann::json{{"valid", true}, {"file", validate_path}, {"kind", loaded.kind->name}}.dump()
+                  << "\n";
+      } else {
+        std::cout << validate_path << ": valid " << loaded.kind->name << " config\n";
+      }
+      return ex::exit_ok;
     }
     if (*list) {
+      nlohmann::json configs = nlohmann::json::array();
       for (const auto& c : ex::shipped_configs(ex::experiments_dir())) {
-        std::cout << c.file.string() << "  [" << c.kind << "]  " << c.description << "\n";
+        if (json) {
+          configs.push_back({{"file", c.file.string()}, {"kind", c.kind}, {"description", c.description}});
+        } else {
+          std::cout << c.file.string() << "  [" << c.kind << "]  " << c.description << "\n";
+        }
       }
-      return 0;
+      if (json) std::cout << nlohmann::json{{"experiments_dir", ex::experiments_dir().string()}, {"configs", configs}}.dump() << "\n";
+      return ex::exit_ok;
     }
     if (*mintime) return ex::run_mintime_command(mintime_args);
     if (*fit_ktheta) return ex::run_fit_command(fit_args);
     if (*fit_traffic) return ex::run_fit_traffic_command(fit_traffic_args);
     if (*certify) return ex::run_certify_command(certify_args);
-    if (*sweep) return ex::run_sweep_command(sweep_args);
+    if (*sweep) {
+      sweep_args.json = json;
+      sweep_args.no_progress = sweep_args.no_progress || quiet || json;
+      return ex::run_sweep_command(sweep_args);
+    }
     if (*suite) {
       suite_options.out = suite_out;
       suite_options.plot = !suite_no_plot;
       const ex::SuiteOutcome r = ex::run_suite(ex::experiments_dir(), suite_options);
-      std::cout << (r.failed ? "FAILED: " : "ok: ") << r.configs << " configs, " << r.failed << " failed; report "
-                << r.index.string() << "\n";
-      return r.failed ? 1 : 0;
+      if (json) {
+        std::cout << nlohmann::json{{"configs", r.configs}, {"failed", r.failed}, {"index", r.index.string()}}.dump()
+                  << "\n";
+      } else if (r.failed) {
+        std::cerr << "FAILED: " << r.configs << " configs, " << r.failed << " failed; report " << r.index.string()
+                  << "\n";
+      } else if (!quiet) {
+        std::cout << "ok: " << r.configs << " configs, 0 failed; report " << r.index.string() << "\n";
+      }
+      return r.failed ? ex::exit_failed : ex::exit_ok;
     }
     std::cout << app.help();
-    return 0;
+    return ex::exit_ok;
   } catch (const ex::InputError& e) {
-    std::cerr << "mast: " << e.what() << "\n";
-    return 2;
+    return ex::report_error(json, ex::exit_bad_input, e.what());
+  } catch (const std::invalid_argument& e) {  // the library's input validation
+    return ex::report_error(json, ex::exit_bad_input, e.what());
+  } catch (const ex::IoError& e) {
+    return ex::report_error(json, ex::exit_io, e.what());
+  } catch (const std::filesystem::filesystem_error& e) {
+    return ex::report_error(json, ex::exit_io, e.what());
   } catch (const std::exception& e) {
-    std::cerr << "mast: error: " << e.what() << "\n";
-    return 1;
+    return ex::report_error(json, ex::exit_internal, std::string("internal error: ") + e.what());
   }
 }

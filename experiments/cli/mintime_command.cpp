@@ -1,4 +1,4 @@
-#include "experiments/cli/mintime_command.hpp"
+#include "mast/experiments/cli/mintime_command.hpp"
 
 #include <charconv>
 #include <cmath>
@@ -6,10 +6,10 @@
 #include <nlohmann/json.hpp>
 #include <sstream>
 
-#include "experiments/config/config_error.hpp"
-#include "problems/time_optimal/double_integrator_collocation.hpp"
-#include "solvers/closed_form/time_optimal_transfer.hpp"
-#include "solvers/nlp/solver.hpp"
+#include "mast/experiments/config/config_error.hpp"
+#include "mast/problems/time_optimal/double_integrator_collocation.hpp"
+#include "mast/solvers/closed_form/time_optimal_transfer.hpp"
+#include "mast/solvers/nlp/solver.hpp"
 
 namespace mast::experiments {
 namespace {

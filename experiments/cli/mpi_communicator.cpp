@@ -1,4 +1,4 @@
-#include "experiments/cli/mpi_communicator.hpp"
+#include "mast/experiments/cli/mpi_communicator.hpp"
 
 #include <cstdlib>
 // The C interface only: Open MPI's deprecated C++ bindings stay out. Every call goes through the

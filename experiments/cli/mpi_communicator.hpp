@@ -4,7 +4,7 @@
 // so a plain `mast sweep` needs no MPI runtime at all.
 #include <memory>
 
-#include "experiments/sweep/sweep_runner.hpp"
+#include "mast/experiments/sweep/sweep_runner.hpp"
 
 namespace mast::experiments {
 

@@ -1,9 +1,10 @@
-#include "experiments/cli/sweep_command.hpp"
+#include "mast/experiments/cli/sweep_command.hpp"
 
 #include <iostream>
+#include <nlohmann/json.hpp>
 
-#include "experiments/cli/mpi_communicator.hpp"
-#include "experiments/runner/suite.hpp"
+#include "mast/experiments/cli/mpi_communicator.hpp"
+#include "mast/experiments/runner/suite.hpp"
 
 namespace mast::experiments {
 
@@ -27,9 +28,16 @@ int run_sweep_command(const SweepArgs& a) {
   const SweepOutcome r = run_sweep(spec, o, *comm);
   if (comm->rank() != 0) return 0;
   if (a.plot) draw_sweep_figure(o.out);
-  std::cout << (r.failed ? "FAILED: " : "ok: ") << "sweep of " << r.points << " points (" << r.ran << " run now, "
-            << r.skipped << " done before, " << r.failed << " failed) on " << comm->size() << " rank(s) -> "
-            << r.table.string() << "\n";
+  if (a.json) {
+    std::cout << nlohmann::json{{"points", r.points}, {"ran", r.ran},       {"skipped", r.skipped},
+                                {"failed", r.failed}, {"ranks", comm->size()}, {"table", r.table.string()}}
+                     .dump()
+              << "\n";
+  } else {
+    (r.failed ? std::cerr : std::cout) << (r.failed ? "FAILED: " : "ok: ") << "sweep of " << r.points << " points ("
+                                       << r.ran << " run now, " << r.skipped << " done before, " << r.failed
+                                       << " failed) on " << comm->size() << " rank(s) -> " << r.table.string() << "\n";
+  }
   return r.failed ? 1 : 0;
 }
 

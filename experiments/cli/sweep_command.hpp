@@ -1,5 +1,5 @@
 #pragma once
-// `mast sweep SWEEP.toml --out DIR [--threads N] [--plot] [--no-progress]` (issue 9): the
+// `mast sweep SWEEP.toml --out DIR [--threads N] [--plot] [--no-progress]`: the
 // points of a sweep in parallel threads; under `mpirun -n K` spread over K ranks as well.
 #include <CLI/CLI.hpp>
 #include <string>
@@ -10,6 +10,7 @@ struct SweepArgs {
   std::string file, out;
   int threads = 1;
   bool plot = false, no_progress = false;
+  bool json = false;  // the outcome as one JSON object on stdout
 };
 
 CLI::App* add_sweep_command(CLI::App& app, SweepArgs& args);

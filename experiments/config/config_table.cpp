@@ -1,4 +1,4 @@
-#include "experiments/config/config_table.hpp"
+#include "mast/experiments/config/config_table.hpp"
 
 #include <algorithm>
 #include <cmath>

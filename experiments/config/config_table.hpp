@@ -9,8 +9,8 @@
 #include <string>
 #include <vector>
 
-#include "experiments/config/config_error.hpp"
-#include "experiments/config/range.hpp"
+#include "mast/experiments/config/config_error.hpp"
+#include "mast/experiments/config/range.hpp"
 
 namespace toml {
 inline namespace v3 {

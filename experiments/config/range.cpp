@@ -1,4 +1,4 @@
-#include "experiments/config/range.hpp"
+#include "mast/experiments/config/range.hpp"
 
 #include <cmath>
 #include <sstream>

@@ -10,10 +10,10 @@
 #include <sstream>
 #include <vector>
 
-#include "dynamics/consensus/sampled_consensus.hpp"
-#include "experiments/consensus/consensus_ch6_kinds.hpp"
-#include "experiments/consensus/network_config.hpp"
-#include "experiments/consensus_tracking/consensus_config.hpp"
+#include "mast/dynamics/consensus/sampled_consensus.hpp"
+#include "mast/experiments/consensus/consensus_ch6_kinds.hpp"
+#include "mast/experiments/consensus/network_config.hpp"
+#include "mast/experiments/consensus_tracking/consensus_config.hpp"
 
 namespace mast::experiments {
 namespace {

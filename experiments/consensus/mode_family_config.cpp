@@ -1,12 +1,12 @@
-#include "experiments/consensus/mode_family_config.hpp"
+#include "mast/experiments/consensus/mode_family_config.hpp"
 
 #include <cmath>
 #include <random>
 #include <stdexcept>
 
-#include "dynamics/graphs/random_graphs.hpp"
-#include "experiments/consensus/network_config.hpp"
-#include "problems/dwell_time/consensus_family.hpp"
+#include "mast/dynamics/graphs/random_graphs.hpp"
+#include "mast/experiments/consensus/network_config.hpp"
+#include "mast/problems/dwell_time/consensus_family.hpp"
 
 namespace mast::experiments {
 namespace {

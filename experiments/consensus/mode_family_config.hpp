@@ -20,8 +20,8 @@
 #include <filesystem>
 #include <string>
 
-#include "experiments/config/config_table.hpp"
-#include "problems/dwell_time/dwell_time_certificate.hpp"
+#include "mast/experiments/config/config_table.hpp"
+#include "mast/problems/dwell_time/dwell_time_certificate.hpp"
 
 namespace mast::experiments {
 

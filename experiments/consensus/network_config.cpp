@@ -1,4 +1,4 @@
-#include "experiments/consensus/network_config.hpp"
+#include "mast/experiments/consensus/network_config.hpp"
 
 #include <cmath>
 

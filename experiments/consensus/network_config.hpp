@@ -4,7 +4,7 @@
 // graph is static, its edges) and small helpers for the results.
 //   [network]
 //   form = "centroid"                 # or "laplacian" (6.1); the thesis's units use the centroid
-//   damping_per_s = 1.0               # gamma of (6.1) (the thesis's beta; errata 3), > 0
+//   damping_per_s = 1.0               # gamma of (6.1) (the thesis's beta; errata 3 of docs/errata.md), > 0
 //   initial_m = [[x, y], ...]         # one row per agent, m
 //   initial_velocity_mps = [[vx, vy], ...]   # optional, default 0
 //   edges = [[0, 1], [1, 2]]          # static graphs only: agent ids 0..n-1
@@ -14,9 +14,9 @@
 #include <utility>
 #include <vector>
 
-#include "dynamics/consensus/consensus_network.hpp"
-#include "dynamics/graphs/communication_graph.hpp"
-#include "experiments/config/config_table.hpp"
+#include "mast/dynamics/consensus/consensus_network.hpp"
+#include "mast/dynamics/graphs/communication_graph.hpp"
+#include "mast/experiments/config/config_table.hpp"
 
 namespace mast::experiments::ch6 {
 

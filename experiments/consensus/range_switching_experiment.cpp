@@ -2,24 +2,24 @@
 // of pairs within the communication range (50 m), with the commanded speed limited (5 m/s), by
 // simulate_range_switching_consensus (dynamics/consensus/range_switching_consensus.hpp). Records
 // the switching times with the links made and broken, the graphs visited, the dwell time of
-// each, and per interval the consensus point Theorem 4 (errata 6) predicts from the state at its
-// start: its jump at a switch is the kink of Fig. 6.13. The distinct connected graphs visited
-// form a family of disagreement modes (problems/dwell_time/consensus_family.hpp) whose dwell-time
-// certificate (Theorem 5; certify_dwell_time) is written to summary.json beside the measured
-// dwell times.
+// each, and per interval the consensus point Theorem 4 (errata 6, docs/errata.md) predicts from the
+// state at its start: its jump at a switch is the kink of Fig. 6.13. The distinct connected graphs
+// visited form a family of disagreement modes (problems/dwell_time/consensus_family.hpp) whose
+// dwell-time certificate (Theorem 5; certify_dwell_time) is written to summary.json beside the
+// measured dwell times.
 #include <algorithm>
 #include <cmath>
 #include <sstream>
 #include <vector>
 
-#include "dynamics/consensus/range_switching_consensus.hpp"
-#include "experiments/cli/certify_command.hpp"
-#include "experiments/consensus/consensus_ch6_kinds.hpp"
-#include "experiments/consensus/mode_family_config.hpp"
-#include "experiments/consensus/network_config.hpp"
-#include "experiments/consensus_tracking/consensus_config.hpp"
-#include "problems/dwell_time/consensus_family.hpp"
-#include "problems/dwell_time/dwell_time_certificate.hpp"
+#include "mast/dynamics/consensus/range_switching_consensus.hpp"
+#include "mast/experiments/results/certificate_json.hpp"
+#include "mast/experiments/consensus/consensus_ch6_kinds.hpp"
+#include "mast/experiments/consensus/mode_family_config.hpp"
+#include "mast/experiments/consensus/network_config.hpp"
+#include "mast/experiments/consensus_tracking/consensus_config.hpp"
+#include "mast/problems/dwell_time/consensus_family.hpp"
+#include "mast/problems/dwell_time/dwell_time_certificate.hpp"
 
 namespace mast::experiments {
 namespace {

@@ -2,18 +2,18 @@
 // graph, one case per table (2(a) the path graph of three physical units, 2(b) the complete
 // graph of three physical and three virtual units). Per case: the exact solution
 // x(t) = exp(alpha t) x(0) of (6.2) per axis on an output grid, the consensus point Theorem 4
-// predicts (errata 6: sum_i w_i (p_i(0) + v_i(0) / gamma), w the normalised left null vector of
-// L), the simulated final point, the time from which every pair stays within the thesis's 5 m,
-// and the thesis's final positions beside them.
+// predicts (errata 6 of docs/errata.md: sum_i w_i (p_i(0) + v_i(0) / gamma), w the normalised left
+// null vector of L), the simulated final point, the time from which every pair stays within the
+// thesis's 5 m, and the thesis's final positions beside them.
 #include <unsupported/Eigen/MatrixFunctions>
 
 #include <cmath>
 #include <sstream>
 #include <vector>
 
-#include "experiments/consensus/consensus_ch6_kinds.hpp"
-#include "experiments/consensus/network_config.hpp"
-#include "experiments/consensus_tracking/consensus_config.hpp"
+#include "mast/experiments/consensus/consensus_ch6_kinds.hpp"
+#include "mast/experiments/consensus/network_config.hpp"
+#include "mast/experiments/consensus_tracking/consensus_config.hpp"
 
 namespace mast::experiments {
 namespace {

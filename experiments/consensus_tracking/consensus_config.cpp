@@ -1,4 +1,4 @@
-#include "experiments/consensus_tracking/consensus_config.hpp"
+#include "mast/experiments/consensus_tracking/consensus_config.hpp"
 
 #include <cmath>
 #include <cstdio>

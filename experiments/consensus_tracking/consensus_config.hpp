@@ -1,9 +1,9 @@
 #pragma once
 // Config pieces shared by the chapter 5 experiment kinds (thesis 5.6): the vehicle constant,
 // the sampled loop with its PID hand-off, leader inputs and the leader-follower pair of
-// Experiments 1 and 3. Acceleration bounds come from pitch limits through k_theta (errata 12:
-// 0.1375 m/s^2 per degree, 7 degrees -> 0.9625 m/s^2); they are accelerations, never pitch
-// commands (errata 2).
+// Experiments 1 and 3. Acceleration bounds come from pitch limits through k_theta (errata 12
+// of docs/errata.md: 0.1375 m/s^2 per degree, 7 degrees -> 0.9625 m/s^2); they are accelerations,
+// never pitch commands (errata 2).
 //
 // Keys (units in the names):
 //   [vehicle]  k_theta_mps2_per_deg
@@ -15,9 +15,9 @@
 #include <nlohmann/json.hpp>
 #include <string>
 
-#include "dynamics/piecewise_constant_input.hpp"
-#include "experiments/config/config_table.hpp"
-#include "problems/consensus_tracking/sampled_tree_simulation.hpp"
+#include "mast/dynamics/piecewise_constant_input.hpp"
+#include "mast/experiments/config/config_table.hpp"
+#include "mast/problems/consensus_tracking/sampled_tree_simulation.hpp"
 
 namespace mast::experiments::consensus {
 

@@ -4,7 +4,7 @@
 //                                difference trajectory over the switching curve, ideal and sampled
 //   consensus_formation          Experiment 2, Tables 5.1-5.3: four agents on graphs 1 and 2
 //   consensus_sampling_sweep     Experiment 3, Table 5.4: the effect of the sampling period
-#include "experiments/runner/experiment.hpp"
+#include "mast/experiments/runner/experiment.hpp"
 
 namespace mast::experiments {
 

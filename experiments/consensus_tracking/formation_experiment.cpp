@@ -9,9 +9,9 @@
 #include <sstream>
 #include <vector>
 
-#include "experiments/consensus_tracking/consensus_config.hpp"
-#include "experiments/consensus_tracking/consensus_kinds.hpp"
-#include "solvers/closed_form/min_max_pursuit.hpp"
+#include "mast/experiments/consensus_tracking/consensus_config.hpp"
+#include "mast/experiments/consensus_tracking/consensus_kinds.hpp"
+#include "mast/solvers/closed_form/min_max_pursuit.hpp"
 
 namespace mast::experiments {
 namespace {

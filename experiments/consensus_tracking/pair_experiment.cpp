@@ -1,16 +1,16 @@
 // Experiment 1 (thesis 5.6.3, Figs. 5.3-5.4): one leader, one follower. The difference
 // trajectory e = x_1 - x_0 - offset in the (e, e') plane over the switching curve S^0 of (5.5)
-// (errata 1), for an "ideal" loop (T_s -> tiny, 0.1 ms by default) and the thesis's 100 Hz loop,
-// with the PID hand-off region |e| <= handoff_radius. Point A is the start, B the ideal switch
-// (u = -beta_i -> +beta_i on reaching S^0), B' the sampled one.
+// (errata 1, docs/errata.md), for an "ideal" loop (T_s -> tiny, 0.1 ms by default) and the thesis's
+// 100 Hz loop, with the PID hand-off region |e| <= handoff_radius. Point A is the start, B the
+// ideal switch (u = -beta_i -> +beta_i on reaching S^0), B' the sampled one.
 #include <algorithm>
 #include <cmath>
 #include <vector>
 #include <sstream>
 
-#include "experiments/consensus_tracking/consensus_config.hpp"
-#include "experiments/consensus_tracking/consensus_kinds.hpp"
-#include "solvers/closed_form/min_max_pursuit.hpp"
+#include "mast/experiments/consensus_tracking/consensus_config.hpp"
+#include "mast/experiments/consensus_tracking/consensus_kinds.hpp"
+#include "mast/solvers/closed_form/min_max_pursuit.hpp"
 
 namespace mast::experiments {
 namespace {

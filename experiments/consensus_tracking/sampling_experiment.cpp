@@ -10,8 +10,8 @@
 #include <sstream>
 #include <vector>
 
-#include "experiments/consensus_tracking/consensus_config.hpp"
-#include "experiments/consensus_tracking/consensus_kinds.hpp"
+#include "mast/experiments/consensus_tracking/consensus_config.hpp"
+#include "mast/experiments/consensus_tracking/consensus_kinds.hpp"
 
 namespace mast::experiments {
 namespace {

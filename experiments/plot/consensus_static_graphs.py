@@ -1,5 +1,6 @@
 """Figure of thesis 6.3.2 Experiment 2 (Figs. 6.9-6.11): trajectories per case, with the
-predicted consensus point (Theorem 4, errata 6) and the thesis's final positions."""
+predicted consensus point (Theorem 4, errata 6 of docs/errata.md) and the thesis's final
+positions."""
 import json
 import os
 

@@ -1,5 +1,5 @@
 """Tables 6.2-6.3: transmission and reception efficiency per scenario, mast (mean +- 2 sd over
-runs) beside the thesis."""
+runs) beside the thesis. Reception efficiency is (6.6) with errata 10 (docs/errata.md)."""
 from plot_common import folder_argument, plt, read_csv, save
 
 

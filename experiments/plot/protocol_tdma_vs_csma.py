@@ -1,7 +1,7 @@
-"""Figure of thesis 6.2 (issue 6 item 5): TDMA against CSMA/CA by agent count on the same channel.
+"""Figure of thesis 6.2: TDMA against CSMA/CA by agent count on the same channel.
 Left: the worst outage of any link (log scale) for each protocol, with TDMA's bound
-(1 + longest loss run) x frame + 2 x slot error. Right: reception efficiency (6.6, errata 10)
-and the delivered update rate per link."""
+(1 + longest loss run) x frame + 2 x slot error. Right: reception efficiency (6.6, errata 10
+of docs/errata.md) and the delivered update rate per link."""
 import json
 import os
 

@@ -1,4 +1,4 @@
-// Issue 6, item 8 (thesis 6.2 against 6.3.2): the consensus agents of (6.1) fed only by the
+// Thesis 6.2 against 6.3.2: the consensus agents of (6.1) fed only by the
 // packets a protocol delivers (dynamics/protocol/consensus_cosimulation.hpp), so the protocol,
 // its rate and its losses show up in the time to consensus. Cases name a network (an ideal
 // periodic exchange, TDMA, CSMA/CA), optionally their own channel loss and their own agents
@@ -7,12 +7,12 @@
 #include <memory>
 #include <sstream>
 
-#include "dynamics/protocol/consensus_cosimulation.hpp"
-#include "dynamics/protocol/ideal_exchange.hpp"
-#include "experiments/consensus/network_config.hpp"
-#include "experiments/consensus_tracking/consensus_config.hpp"
-#include "experiments/protocol/protocol_config.hpp"
-#include "experiments/protocol/protocol_kinds.hpp"
+#include "mast/dynamics/protocol/consensus_cosimulation.hpp"
+#include "mast/dynamics/protocol/ideal_exchange.hpp"
+#include "mast/experiments/consensus/network_config.hpp"
+#include "mast/experiments/consensus_tracking/consensus_config.hpp"
+#include "mast/experiments/protocol/protocol_config.hpp"
+#include "mast/experiments/protocol/protocol_kinds.hpp"
 
 namespace mast::experiments {
 namespace {
@@ -177,7 +177,7 @@ std::unique_ptr<Experiment> parse(const ConfigTable& root) {
 }  // namespace
 
 ExperimentKind protocol_consensus_kind() {
-  return {"protocol_consensus", "Issue 6: consensus (6.1) fed only by delivered packets: ideal, TDMA, CSMA/CA",
+  return {"protocol_consensus", "Consensus (6.1) fed only by delivered packets: ideal, TDMA, CSMA/CA",
           parse, "protocol_consensus.py"};
 }
 

@@ -1,15 +1,15 @@
 // Tables 6.2-6.3 (thesis 6.3.1, Experiment 1(b)): transmission and reception efficiency
-// (6.5)-(6.8), (6.6) with errata 10, per scenario (node count, test area, channel loss) over
-// seeded runs of the thesis's 300 s, with their spread; beside them the collisions, the worst
-// outage of any link against the TDMA bound (one frame per lost packet in a row) and the mean
+// (6.5)-(6.8), (6.6) with errata 10 (docs/errata.md), per scenario (node count, test area, channel
+// loss) over seeded runs of the thesis's 300 s, with their spread; beside them the collisions, the
+// worst outage of any link against the TDMA bound (one frame per lost packet in a row) and the mean
 // delivery latency. The loss of each scenario is an input: the thesis does not measure its
 // channel, so it is chosen per scenario and stated in the config.
 #include <cmath>
 #include <sstream>
 
-#include "experiments/consensus_tracking/consensus_config.hpp"
-#include "experiments/protocol/protocol_config.hpp"
-#include "experiments/protocol/protocol_kinds.hpp"
+#include "mast/experiments/consensus_tracking/consensus_config.hpp"
+#include "mast/experiments/protocol/protocol_config.hpp"
+#include "mast/experiments/protocol/protocol_kinds.hpp"
 
 namespace mast::experiments {
 namespace {

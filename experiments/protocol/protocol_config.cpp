@@ -1,4 +1,4 @@
-#include "experiments/protocol/protocol_config.hpp"
+#include "mast/experiments/protocol/protocol_config.hpp"
 
 #include <algorithm>
 #include <cmath>

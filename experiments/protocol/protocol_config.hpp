@@ -1,5 +1,5 @@
 #pragma once
-// Config pieces shared by the protocol experiments (thesis 6.2-6.3.1, issue 6):
+// Config pieces shared by the protocol experiments (thesis 6.2-6.3.1):
 //   [clocks]                      # the agents' crystals, drawn per run from the seed
 //   offset_s = 2.0                # offsets uniform in +-offset_s
 //   drift_ppm = 50.0              # drifts uniform in +-drift_ppm (crystals: tens of ppm)
@@ -18,11 +18,11 @@
 #include <nlohmann/json.hpp>
 #include <vector>
 
-#include "dynamics/protocol/csma_ca.hpp"
-#include "dynamics/protocol/node_clock.hpp"
-#include "dynamics/protocol/radio_channel.hpp"
-#include "dynamics/protocol/tdma_protocol.hpp"
-#include "experiments/config/config_table.hpp"
+#include "mast/dynamics/protocol/csma_ca.hpp"
+#include "mast/dynamics/protocol/node_clock.hpp"
+#include "mast/dynamics/protocol/radio_channel.hpp"
+#include "mast/dynamics/protocol/tdma_protocol.hpp"
+#include "mast/experiments/config/config_table.hpp"
 
 namespace mast::experiments::protocol {
 

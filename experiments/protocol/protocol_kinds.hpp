@@ -1,10 +1,11 @@
 #pragma once
-// The experiment kinds of thesis 6.2-6.3.1 (issue 6, the TDMA protocol):
+// The experiment kinds of thesis 6.2-6.3.1 (the TDMA protocol):
 //   protocol_setup          Table 6.1: the setup broadcasts and the slot start packet, and the
 //                           setup time over seeded runs
 //   protocol_timeline       Fig. 6.7: nine frames, every transmission against its slot
-//   protocol_efficiency     Tables 6.2-6.3: eta_t and eta_r (6.5)-(6.8, errata 10) by node
-//                           count and environment, with their spread over runs
+//   protocol_efficiency     Tables 6.2-6.3: eta_t and eta_r (6.5)-(6.8, errata 10 of
+//                           docs/errata.md) by node count and environment, with their spread
+//                           over runs
 //   protocol_link_break     Fig. 6.6: node 3 loses nodes 0 and 1 and keeps its slot from
 //                           node 2's packets
 //   protocol_complete_loss  6.2.2: a deaf node's 15 s of transmitting on its own clock, against
@@ -13,7 +14,7 @@
 //                           against CSMA/CA's, which grows with the offered load
 //   protocol_consensus      consensus (6.1) fed only by delivered packets: the time to
 //                           consensus over an ideal exchange, TDMA and CSMA/CA
-#include "experiments/runner/experiment.hpp"
+#include "mast/experiments/runner/experiment.hpp"
 
 namespace mast::experiments {
 

@@ -6,9 +6,9 @@
 #include <cmath>
 #include <sstream>
 
-#include "experiments/consensus_tracking/consensus_config.hpp"
-#include "experiments/protocol/protocol_config.hpp"
-#include "experiments/protocol/protocol_kinds.hpp"
+#include "mast/experiments/consensus_tracking/consensus_config.hpp"
+#include "mast/experiments/protocol/protocol_config.hpp"
+#include "mast/experiments/protocol/protocol_kinds.hpp"
 
 namespace mast::experiments {
 namespace {

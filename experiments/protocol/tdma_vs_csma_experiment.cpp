@@ -1,4 +1,4 @@
-// TDMA against CSMA/CA (thesis 6.2, issue 6 item 5). The thesis motivates its TDMA protocol by
+// TDMA against CSMA/CA (thesis 6.2). The thesis motivates its TDMA protocol by
 // CSMA/CA's outages "up to 2 s" and its lack of a "guaranteed upper bound on the delay", but
 // gives no load numbers; here both run on the same RadioChannel, every agent in range of every
 // other, for each agent count of a list, over seeded runs:
@@ -7,16 +7,16 @@
 //   CSMA/CA (like)  optional: CSMA/CA at TDMA's per-node rate 1 / frame, the same number of
 //                   packets as TDMA offers, so the comparison is also like-for-like in load.
 // Per protocol and agent count: the offered load n * rate * airtime, the reception efficiency
-// (6.6, errata 10; mean over nodes, then over runs), the delivered update rate per link, the
-// worst outage of any link (max over runs, open gaps to the end included), the 99th percentile
-// of the closed outages pooled over runs, the mean latency, collided receptions and drops; for
-// TDMA also its bound (1 + longest loss run) * frame + 2 * max slot error and whether every
-// run's worst outage is within its own bound.
+// (6.6, errata 10 of docs/errata.md; mean over nodes, then over runs), the delivered update rate
+// per link, the worst outage of any link (max over runs, open gaps to the end included), the 99th
+// percentile of the closed outages pooled over runs, the mean latency, collided receptions and
+// drops; for TDMA also its bound (1 + longest loss run) * frame + 2 * max slot error and whether
+// every run's worst outage is within its own bound.
 //
 // Success: TDMA within its bound at every n, TDMA never collided, and the worst outage of
 // CSMA/CA at csma_rate_hz non-decreasing over n and larger at the largest n than at the
-// smallest (the issue's "TDMA's worst outage is bounded by one frame plus the loss bursts,
-// while CSMA/CA's grows with load").
+// smallest: TDMA's worst outage is bounded by one frame plus the loss bursts, while CSMA/CA's
+// grows with load.
 //
 // Config:
 //   [comparison]
@@ -33,10 +33,10 @@
 #include <sstream>
 #include <stdexcept>
 
-#include "dynamics/protocol/csma_ca.hpp"
-#include "experiments/consensus_tracking/consensus_config.hpp"
-#include "experiments/protocol/protocol_config.hpp"
-#include "experiments/protocol/protocol_kinds.hpp"
+#include "mast/dynamics/protocol/csma_ca.hpp"
+#include "mast/experiments/consensus_tracking/consensus_config.hpp"
+#include "mast/experiments/protocol/protocol_config.hpp"
+#include "mast/experiments/protocol/protocol_kinds.hpp"
 
 namespace mast::experiments {
 namespace {

@@ -1,11 +1,11 @@
-#include "experiments/quadrotor/approximation_experiment.hpp"
+#include "mast/experiments/quadrotor/approximation_experiment.hpp"
 
 #include <cmath>
 #include <numbers>
 #include <sstream>
 
-#include "dynamics/quadrotor/quadrotor_simulation.hpp"
-#include "problems/quadrotor/time_optimal_outer_loop.hpp"
+#include "mast/dynamics/quadrotor/quadrotor_simulation.hpp"
+#include "mast/problems/quadrotor/time_optimal_outer_loop.hpp"
 
 namespace mast::experiments {
 namespace {

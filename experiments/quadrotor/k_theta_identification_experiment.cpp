@@ -1,12 +1,12 @@
-#include "experiments/quadrotor/k_theta_identification_experiment.hpp"
+#include "mast/experiments/quadrotor/k_theta_identification_experiment.hpp"
 
 #include <cmath>
 #include <numbers>
 #include <sstream>
 
-#include "dynamics/quadrotor/quadrotor_parameters.hpp"
-#include "fitting/k_theta/fit_k_theta.hpp"
-#include "fitting/k_theta/simulated_flight_log.hpp"
+#include "mast/dynamics/quadrotor/quadrotor_parameters.hpp"
+#include "mast/fitting/k_theta/fit_k_theta.hpp"
+#include "mast/fitting/k_theta/simulated_flight_log.hpp"
 
 namespace mast::experiments {
 namespace {

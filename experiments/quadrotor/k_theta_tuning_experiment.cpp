@@ -1,12 +1,12 @@
-#include "experiments/quadrotor/k_theta_tuning_experiment.hpp"
+#include "mast/experiments/quadrotor/k_theta_tuning_experiment.hpp"
 
 #include <cmath>
 #include <numbers>
 #include <sstream>
 
-#include "fitting/k_theta/fit_k_theta.hpp"
-#include "fitting/k_theta/simulated_flight_log.hpp"
-#include "problems/quadrotor/k_theta_tuning.hpp"
+#include "mast/fitting/k_theta/fit_k_theta.hpp"
+#include "mast/fitting/k_theta/simulated_flight_log.hpp"
+#include "mast/problems/quadrotor/k_theta_tuning.hpp"
 
 namespace mast::experiments {
 namespace {

@@ -3,7 +3,7 @@
 // initial gains, its verification from A1..A8 and B1..B8, what a wrong k_theta does (switches and
 // overshoot against its relative error), and the NLP estimate from a motion-capture log of the
 // same vehicle for comparison.
-#include "experiments/runner/experiment.hpp"
+#include "mast/experiments/runner/experiment.hpp"
 
 namespace mast::experiments {
 

@@ -1,12 +1,12 @@
-#include "experiments/quadrotor/sampling_limit_experiment.hpp"
+#include "mast/experiments/quadrotor/sampling_limit_experiment.hpp"
 
 #include <cmath>
 #include <numbers>
 #include <sstream>
 
-#include "dynamics/quadrotor/quadrotor_simulation.hpp"
-#include "problems/consensus_tracking/sampled_tree_simulation.hpp"
-#include "problems/quadrotor/time_optimal_outer_loop.hpp"
+#include "mast/dynamics/quadrotor/quadrotor_simulation.hpp"
+#include "mast/problems/consensus_tracking/sampled_tree_simulation.hpp"
+#include "mast/problems/quadrotor/time_optimal_outer_loop.hpp"
 
 namespace mast::experiments {
 namespace {
@@ -15,7 +15,7 @@ constexpr double kDegree = std::numbers::pi / 180.0;
 
 struct Setup {
   std::string vehicle = "crazyflie_2_0";
-  double k_theta = 0.1375 / kDegree;   // m/s^2 per rad, the thesis code's (errata 12)
+  double k_theta = 0.1375 / kDegree;   // m/s^2 per rad, the thesis code's (errata 12, docs/errata.md)
   double angle_limit = 7 * kDegree;    // follower's beta_i as an angle
   double leader_bound = 0.0;           // beta_0, m/s^2 (a stationary leader)
   double z0 = 2.3;                     // m, Table 5.4

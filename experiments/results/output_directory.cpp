@@ -1,8 +1,9 @@
-#include "experiments/results/output_directory.hpp"
+#include "mast/experiments/results/output_directory.hpp"
 
 #include <cerrno>
 #include <cstdio>
 #include <cstring>
+#include <csignal>
 #include <fcntl.h>
 #include <fstream>
 #include <iterator>
@@ -14,12 +15,32 @@ namespace fs = std::filesystem;
 namespace {
 
 [[noreturn]] void fail_errno(const std::string& what, const fs::path& path) {
-  throw std::runtime_error(what + " " + path.string() + ": " + std::strerror(errno));
+  throw IoError(what + " " + path.string() + ": " + std::strerror(errno));
 }
 
 // renameat2(RENAME_EXCHANGE) swaps two paths in one step; glibc 2.36 declares it in <stdio.h>.
 bool exchange(const fs::path& a, const fs::path& b) {
   return ::renameat2(AT_FDCWD, a.c_str(), AT_FDCWD, b.c_str(), RENAME_EXCHANGE) == 0;
+}
+
+// Staging folders "<prefix><pid>" (and "<prefix><pid>.previous") left by runs that were killed:
+// removed when that process no longer exists. A live process's folder is never touched.
+void remove_stale_staging(const fs::path& parent, const std::string& prefix) {
+  std::error_code ec;
+  for (const auto& entry : fs::directory_iterator(parent, ec)) {
+    const std::string name = entry.path().filename().string();
+    if (name.rfind(prefix, 0) != 0) continue;
+    std::string digits = name.substr(prefix.size());
+    if (const auto dot = digits.find('.'); dot != std::string::npos) {
+      if (digits.substr(dot) != ".previous") continue;
+      digits.resize(dot);
+    }
+    if (digits.empty() || digits.size() > 9 || digits.find_first_not_of("0123456789") != std::string::npos) continue;
+    const pid_t pid = static_cast<pid_t>(std::stol(digits));
+    if (pid == ::getpid() || ::kill(pid, 0) == 0 || errno != ESRCH) continue;
+    std::error_code remove_ec;
+    fs::remove_all(entry.path(), remove_ec);
+  }
 }
 
 }  // namespace
@@ -57,8 +78,9 @@ StagedOutput::StagedOutput(fs::path destination) : destination_(std::move(destin
   fs::path parent = destination_.parent_path();
   if (parent.empty()) parent = ".";
   fs::create_directories(parent);
-  staging_ = parent / ("." + destination_.filename().string() + ".partial-" +
-                       std::to_string(::getpid()));
+  const std::string prefix = "." + destination_.filename().string() + ".partial-";
+  staging_ = parent / (prefix + std::to_string(::getpid()));
+  remove_stale_staging(parent, prefix);
   fs::remove_all(staging_);
   fs::create_directory(staging_);
 }
@@ -77,7 +99,7 @@ void StagedOutput::write(const std::string& name, const std::string& content) co
 void StagedOutput::commit_to(const fs::path& destination) {
   if (fs::exists(destination)) {
     if (!fs::is_directory(destination)) {
-      throw std::runtime_error("output path " + destination.string() + " exists and is not a folder");
+      throw IoError("output path " + destination.string() + " exists and is not a folder");
     }
     if (exchange(staging_, destination)) {
       committed_ = true;

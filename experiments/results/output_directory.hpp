@@ -4,9 +4,17 @@
 // never overwrites a good one. Single files are written with write-then-rename.
 #include <filesystem>
 #include <optional>
+#include <stdexcept>
 #include <string>
 
 namespace mast::experiments {
+
+/// A results file or folder that cannot be created, written or moved into place (the CLI's exit
+/// code 3). The message names the path and the system's reason.
+class IoError : public std::runtime_error {
+ public:
+  using std::runtime_error::runtime_error;
+};
 
 /// Writes `content` to `path` through a temporary file in the same folder and rename(2).
 void write_file_atomically(const std::filesystem::path& path, const std::string& content);
@@ -16,7 +24,9 @@ std::optional<std::string> read_file(const std::filesystem::path& path);
 
 class StagedOutput {
  public:
-  /// Creates `<parent>/.<name>.partial-<pid>` for a destination `<parent>/<name>`.
+  /// Creates `<parent>/.<name>.partial-<pid>` for a destination `<parent>/<name>`, after
+  /// removing the staging folders of earlier runs into the same destination whose process is
+  /// gone (killed runs).
   explicit StagedOutput(std::filesystem::path destination);
   StagedOutput(const StagedOutput&) = delete;
   StagedOutput& operator=(const StagedOutput&) = delete;

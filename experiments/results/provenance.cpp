@@ -1,14 +1,15 @@
-#include "experiments/results/provenance.hpp"
+#include "mast/experiments/results/provenance.hpp"
 
 #include <chrono>
 #include <ctime>
 
-#include "experiments/results/sha256.hpp"
-#include "solvers/library_versions.hpp"
+#include "mast/experiments/results/sha256.hpp"
+#include "mast/solvers/library_versions.hpp"
+#include "mast/version.hpp"
 
 namespace mast::experiments {
 
-const char* mast_version() { return MAST_VERSION; }
+const char* mast_version() { return MAST_VERSION_STRING; }
 
 nlohmann::json provenance(const std::string& config_text, std::uint64_t seed) {
   const std::time_t now = std::chrono::system_clock::to_time_t(std::chrono::system_clock::now());

@@ -1,4 +1,4 @@
-#include "experiments/results/sha256.hpp"
+#include "mast/experiments/results/sha256.hpp"
 
 #include <array>
 #include <cstdint>

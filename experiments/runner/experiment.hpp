@@ -9,8 +9,8 @@
 #include <utility>
 #include <vector>
 
-#include "experiments/config/config_table.hpp"
-#include "fitting/data/csv_table.hpp"
+#include "mast/experiments/config/config_table.hpp"
+#include "mast/fitting/data/csv_table.hpp"
 
 namespace mast::experiments {
 

@@ -1,9 +1,9 @@
-#include "experiments/runner/list_configs.hpp"
+#include "mast/experiments/runner/list_configs.hpp"
 
 #include <algorithm>
 
-#include "experiments/runner/run_config.hpp"
-#include "experiments/sweep/sweep_spec.hpp"
+#include "mast/experiments/runner/run_config.hpp"
+#include "mast/experiments/sweep/sweep_spec.hpp"
 
 namespace mast::experiments {
 namespace fs = std::filesystem;

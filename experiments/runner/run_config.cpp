@@ -1,12 +1,13 @@
-#include "experiments/runner/run_config.hpp"
+#include "mast/experiments/runner/run_config.hpp"
 
 #include <chrono>
 #include <cstdlib>
 #include <iostream>
+#include <dlfcn.h>
 #include <sys/wait.h>
 
-#include "experiments/results/output_directory.hpp"
-#include "experiments/results/provenance.hpp"
+#include "mast/experiments/results/output_directory.hpp"
+#include "mast/experiments/results/provenance.hpp"
 
 namespace mast::experiments {
 namespace fs = std::filesystem;
@@ -48,7 +49,19 @@ void draw_figures(const std::string& script, const fs::path& folder) {
 
 fs::path experiments_dir() {
   if (const char* dir = std::getenv("MAST_EXPERIMENTS_DIR")) return dir;
-  return fs::path(MAST_SOURCE_DIR) / "experiments";
+  // Relative to this library's own file: <libdir>/MAST_LIB_TO_EXPERIMENTS, the same in the
+  // build tree (a link to the sources) and in any install prefix, wherever it was moved.
+  Dl_info info{};
+  if (dladdr(reinterpret_cast<const void*>(&experiments_dir), &info) == 0 || info.dli_fname == nullptr) {
+    throw std::runtime_error("cannot locate the mast library to find the shipped configs; set MAST_EXPERIMENTS_DIR");
+  }
+  const fs::path lib = fs::weakly_canonical(fs::path(info.dli_fname));
+  const fs::path dir = (lib.parent_path() / MAST_LIB_TO_EXPERIMENTS).lexically_normal();
+  if (!fs::is_directory(dir)) {
+    throw std::runtime_error("the shipped configs are not where the mast library " + lib.string() +
+                             " expects them (" + dir.string() + "); set MAST_EXPERIMENTS_DIR");
+  }
+  return fs::canonical(dir);  // in the build tree, the source folder the link points at
 }
 
 LoadedConfig load_config(const fs::path& file) {
@@ -97,26 +110,35 @@ RunOutcome run_config(LoadedConfig& config, const RunOptions& options) {
   staged.write(fs::path(config.file).filename().string(), config.text);  // the exact config run
   double plot_s = 0;
   nlohmann::json figures = nlohmann::json::array();
+  nlohmann::json plot_error;  // null, or why the figures are missing: the results are kept
   if (options.plot && !config.kind->plot_script.empty()) {
-    draw_figures(config.kind->plot_script, staged.staging());
+    try {
+      draw_figures(config.kind->plot_script, staged.staging());
+    } catch (const std::runtime_error& e) {
+      plot_error = e.what();
+      std::cerr << "mast: warning: " << config.file.string() << ": figures not drawn, results kept: " << e.what()
+                << "\n";
+    }
     plot_s = std::chrono::duration<double>(clock::now() - t1).count();
     for (const auto& entry : fs::directory_iterator(staged.staging())) {
       const auto ext = entry.path().extension();
-      if (ext == ".png" || ext == ".svg") figures.push_back(entry.path().filename().string());
+      if (ext == ".png" || ext == ".svg" || ext == ".pdf") figures.push_back(entry.path().filename().string());
     }
   }
   summary["outputs"] = result.outputs;
   summary["status"] = {{"success", result.success}, {"message", result.status}};
   summary["files"] = {{"tables", files}, {"figures", figures}};
+  if (!plot_error.is_null()) summary["figures_error"] = plot_error;
   summary["timings_s"] = {{"run", std::chrono::duration<double>(t1 - t0).count()},
                           {"plot", plot_s}};
   staged.write("summary.json", summary.dump(2) + "\n");  // last: its presence means complete
   // A failed experiment is kept for inspection, but never in place of earlier good results.
   const fs::path target = result.success ? out : fs::path(out.string() + ".failed");
   staged.commit_to(target);
-  if (!options.quiet) {
-    std::cout << (result.success ? "ok" : "FAILED") << ": " << config.kind->name << " -> "
-              << target.string() << " (" << result.status << ")\n";
+  if (!options.quiet && !result.success) {  // on stderr, so stdout holds only what succeeded
+    std::cerr << "FAILED: " << config.kind->name << " -> " << target.string() << " (" << result.status << ")\n";
+  } else if (!options.quiet) {
+    std::cout << "ok: " << config.kind->name << " -> " << target.string() << " (" << result.status << ")\n";
   }
   return {result.success, result.status, target};
 }

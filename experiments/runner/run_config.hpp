@@ -6,7 +6,7 @@
 #include <memory>
 #include <string>
 
-#include "experiments/runner/experiment.hpp"
+#include "mast/experiments/runner/experiment.hpp"
 
 namespace mast::experiments {
 
@@ -36,8 +36,10 @@ struct RunOutcome {
   std::filesystem::path out;
 };
 
-/// Runs a loaded config. Throws std::runtime_error when writing or plotting fails (nothing is
-/// committed then). A failed experiment (success == false) commits its results, with the failure
+/// Runs a loaded config. Throws std::runtime_error when writing fails (nothing is committed
+/// then). When only the figures fail (no matplotlib on a cluster node, a broken plot script),
+/// the results are committed all the same, with the error in summary.json's "figures_error" and
+/// a warning on stderr. A failed experiment (success == false) commits its results, with the failure
 /// recorded, to "<out>.failed", leaving any earlier results in <out> untouched.
 RunOutcome run_config(LoadedConfig& config, const RunOptions& options);
 
@@ -45,8 +47,10 @@ RunOutcome run_config(LoadedConfig& config, const RunOptions& options);
 /// overrides /usr/bin/python3); throws std::runtime_error with the command when it fails.
 void draw_figures(const std::string& script, const std::filesystem::path& folder);
 
-/// The folder holding the shipped configs and plot scripts (MAST_SOURCE_DIR/experiments unless
-/// the environment variable MAST_EXPERIMENTS_DIR says otherwise).
+/// The folder holding the shipped configs, data and plot scripts: the environment variable
+/// MAST_EXPERIMENTS_DIR if set, else <datadir>/mast/experiments beside the mast library's
+/// <libdir> (share/mast/experiments in an install prefix or in the build tree). Throws
+/// std::runtime_error naming the folder when it is missing.
 std::filesystem::path experiments_dir();
 
 }  // namespace mast::experiments

@@ -1,4 +1,4 @@
-#include "experiments/runner/suite.hpp"
+#include "mast/experiments/runner/suite.hpp"
 
 #include <atomic>
 #include <chrono>
@@ -8,11 +8,11 @@
 #include <sstream>
 #include <thread>
 
-#include "experiments/results/output_directory.hpp"
-#include "experiments/results/provenance.hpp"
-#include "experiments/runner/list_configs.hpp"
-#include "experiments/runner/run_config.hpp"
-#include "experiments/sweep/sweep_runner.hpp"
+#include "mast/experiments/results/output_directory.hpp"
+#include "mast/experiments/results/provenance.hpp"
+#include "mast/experiments/runner/list_configs.hpp"
+#include "mast/experiments/runner/run_config.hpp"
+#include "mast/experiments/sweep/sweep_runner.hpp"
 
 namespace mast::experiments {
 namespace fs = std::filesystem;

@@ -1,5 +1,5 @@
 #pragma once
-// The shipped experiment suite as one reproducible whole (issue 9, item 1): every config under
+// The shipped experiment suite as one reproducible whole: every config under
 // experiments/ run with its figures, every shipped sweep run, and an index report (index.md)
 // that links every table and figure and shows each run's Markdown tables, where the thesis's
 // numbers stand beside mast's.

@@ -1,4 +1,4 @@
-#include "experiments/sweep/sweep_runner.hpp"
+#include "mast/experiments/sweep/sweep_runner.hpp"
 
 #include <atomic>
 #include <chrono>
@@ -10,12 +10,12 @@
 #include <thread>
 #include <unistd.h>
 
-#include "experiments/config/config_error.hpp"
-#include "experiments/results/output_directory.hpp"
-#include "experiments/results/provenance.hpp"
-#include "experiments/runner/run_config.hpp"
-#include "experiments/sweep/toml_override.hpp"
-#include "fitting/data/csv_table.hpp"
+#include "mast/experiments/config/config_error.hpp"
+#include "mast/experiments/results/output_directory.hpp"
+#include "mast/experiments/results/provenance.hpp"
+#include "mast/experiments/runner/run_config.hpp"
+#include "mast/experiments/sweep/toml_override.hpp"
+#include "mast/fitting/data/csv_table.hpp"
 
 namespace mast::experiments {
 namespace fs = std::filesystem;

@@ -1,5 +1,5 @@
 #pragma once
-// Runs the points of a sweep (issue 9, items 2-4): in parallel threads, and across MPI ranks
+// Runs the points of a sweep: in parallel threads, and across MPI ranks
 // through a communicator the command line provides. Every finished point is its own results
 // folder, committed atomically by run_config (points/p000042/ or points/p000042.failed/), or an
 // error file written atomically (points/p000042.error.json) when its config was refused; a
@@ -10,7 +10,7 @@
 #include <string>
 #include <vector>
 
-#include "experiments/sweep/sweep_spec.hpp"
+#include "mast/experiments/sweep/sweep_spec.hpp"
 
 namespace mast::experiments {
 

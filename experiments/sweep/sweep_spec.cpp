@@ -1,11 +1,11 @@
-#include "experiments/sweep/sweep_spec.hpp"
+#include "mast/experiments/sweep/sweep_spec.hpp"
 
 #include <cmath>
 #include <random>
 
-#include "experiments/config/config_error.hpp"
-#include "experiments/config/config_table.hpp"
-#include "experiments/results/output_directory.hpp"
+#include "mast/experiments/config/config_error.hpp"
+#include "mast/experiments/config/config_table.hpp"
+#include "mast/experiments/results/output_directory.hpp"
 
 namespace mast::experiments {
 namespace fs = std::filesystem;

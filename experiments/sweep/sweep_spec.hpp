@@ -1,5 +1,5 @@
 #pragma once
-// A sweep file (issue 9, item 2): a base experiment config and the parameters to vary.
+// A sweep file: a base experiment config and the parameters to vary.
 //   [sweep]
 //   base = "exchange_rate_study.toml"      # relative to the sweep file
 //   description = "..."

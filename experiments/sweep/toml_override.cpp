@@ -1,10 +1,10 @@
-#include "experiments/sweep/toml_override.hpp"
+#include "mast/experiments/sweep/toml_override.hpp"
 
 #include <cmath>
 #include <sstream>
 #include <toml++/toml.h>
 
-#include "experiments/config/config_error.hpp"
+#include "mast/experiments/config/config_error.hpp"
 
 namespace mast::experiments {
 namespace {
@@ -22,17 +22,17 @@ std::vector<Segment> split_key(const std::string& key, const std::string& source
     while (i < key.size() && key[i] != '.' && key[i] != '[') s.name += key[i++];
     while (i < key.size() && key[i] == '[') {
       const std::size_t close = key.find(']', i);
-      if (close == std::string::npos) throw InputError(source + ": sweep key '" + key + "' has an unclosed '['");
+      if (close == std::string::npos) throw InputError(source + ": key '" + key + "' has an unclosed '['");
       const std::string digits = key.substr(i + 1, close - i - 1);
       if (digits.empty() || digits.find_first_not_of("0123456789") != std::string::npos)
-        throw InputError(source + ": sweep key '" + key + "': '[" + digits + "]' is not an index");
+        throw InputError(source + ": key '" + key + "': '[" + digits + "]' is not an index");
       s.indices.push_back(std::stoul(digits));
       i = close + 1;
     }
-    if (s.name.empty()) throw InputError(source + ": sweep key '" + key + "' has an empty part");
+    if (s.name.empty()) throw InputError(source + ": key '" + key + "' has an empty part");
     out.push_back(std::move(s));
     if (i == key.size()) break;
-    if (key[i] != '.') throw InputError(source + ": sweep key '" + key + "': expected '.' after ']'");
+    if (key[i] != '.') throw InputError(source + ": key '" + key + "': expected '.' after ']'");
     ++i;
   }
   return out;
@@ -69,7 +69,7 @@ std::unique_ptr<toml::node> to_toml(const nlohmann::json& v, const toml::node* l
     }
     return arr;
   }
-  throw InputError("sweep key '" + key + "': value " + v.dump() + " is not a number, boolean, string or array");
+  throw InputError("key '" + key + "': value " + v.dump() + " is not a number, boolean, string or array");
 }
 
 }  // namespace
@@ -92,7 +92,7 @@ std::string override_toml(const std::string& text, const std::string& source,
       const bool last = p + 1 == path.size();
       toml::node* node = table->get(s.name);
       if (!node && !(last && s.indices.empty()))
-        throw InputError(source + ": sweep key '" + key + "': the base config has no '" + s.name + "'");
+        throw InputError(source + ": key '" + key + "': the base config has no '" + s.name + "'");
       if (last && s.indices.empty()) {
         auto fresh = to_toml(value, node, key);
         with_concrete(*fresh, [&](auto&& v) { table->insert_or_assign(s.name, std::move(v)); });
@@ -101,7 +101,7 @@ std::string override_toml(const std::string& text, const std::string& source,
       for (std::size_t q = 0; q < s.indices.size(); ++q) {
         toml::array* arr = node->as_array();
         if (!arr || s.indices[q] >= arr->size())
-          throw InputError(source + ": sweep key '" + key + "': '" + s.name + "' has no element " +
+          throw InputError(source + ": key '" + key + "': '" + s.name + "' has no element " +
                            std::to_string(s.indices[q]));
         toml::node* el = arr->get(s.indices[q]);
         if (last && q + 1 == s.indices.size()) {
@@ -114,12 +114,23 @@ std::string override_toml(const std::string& text, const std::string& source,
       }
       if (last) break;
       table = node ? node->as_table() : nullptr;
-      if (!table) throw InputError(source + ": sweep key '" + key + "': '" + s.name + "' is not a table");
+      if (!table) throw InputError(source + ": key '" + key + "': '" + s.name + "' is not a table");
     }
   }
   std::ostringstream out;
   out << toml::toml_formatter{root};
   return out.str() + "\n";
+}
+
+std::pair<std::string, nlohmann::json> parse_key_value(const std::string& argument) {
+  const auto eq = argument.find('=');
+  if (eq == std::string::npos || eq == 0) {
+    throw InputError("--set '" + argument + "': expected KEY=VALUE, e.g. network.damping_per_s=0.5");
+  }
+  const std::string key = argument.substr(0, eq), text = argument.substr(eq + 1);
+  nlohmann::json value = nlohmann::json::parse(text, nullptr, false);
+  if (value.is_discarded() || value.is_object() || value.is_null()) value = text;  // a plain string
+  return {key, value};
 }
 
 }  // namespace mast::experiments

@@ -1,5 +1,5 @@
 #pragma once
-// A sweep point's config: the base config's TOML with some keys replaced (issue 9, item 2).
+// A config with some keys replaced: a sweep point's, or `mast run CONFIG --set KEY=VALUE`.
 // Keys are dotted paths through tables, with [i] for an element of an array (of tables or of
 // values): "network.damping_per_s", "scenario[2].agents", "exchange.rates_hz[0]".
 #include <nlohmann/json.hpp>
@@ -15,5 +15,10 @@ namespace mast::experiments {
 /// Throws InputError naming `source`, the key and what is missing.
 std::string override_toml(const std::string& text, const std::string& source,
                           const std::vector<std::pair<std::string, nlohmann::json>>& values);
+
+/// One "KEY=VALUE" of `mast run --set`: VALUE is read as JSON when it parses (numbers, true,
+/// false, arrays, quoted strings) and as a plain string otherwise. Throws InputError naming the
+/// argument when there is no '=' or the key is empty.
+std::pair<std::string, nlohmann::json> parse_key_value(const std::string& argument);
 
 }  // namespace mast::experiments

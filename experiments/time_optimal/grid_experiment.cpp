@@ -1,4 +1,4 @@
-#include "experiments/time_optimal/grid_experiment.hpp"
+#include "mast/experiments/time_optimal/grid_experiment.hpp"
 
 #include <algorithm>
 #include <array>
@@ -6,9 +6,9 @@
 #include <numbers>
 #include <sstream>
 
-#include "problems/time_optimal/feedback_simulation.hpp"
-#include "problems/time_optimal/sampled_feedback_simulation.hpp"
-#include "solvers/closed_form/time_optimal_transfer.hpp"
+#include "mast/problems/time_optimal/feedback_simulation.hpp"
+#include "mast/problems/time_optimal/sampled_feedback_simulation.hpp"
+#include "mast/solvers/closed_form/time_optimal_transfer.hpp"
 
 namespace mast::experiments {
 namespace {

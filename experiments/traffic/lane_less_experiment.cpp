@@ -11,13 +11,13 @@
 #include <cmath>
 #include <sstream>
 
-#include "experiments/cli/certify_command.hpp"
-#include "experiments/consensus/mode_family_config.hpp"
-#include "experiments/consensus_tracking/consensus_config.hpp"
-#include "experiments/traffic/traffic_config.hpp"
-#include "experiments/traffic/traffic_kinds.hpp"
-#include "problems/dwell_time/dwell_time_certificate.hpp"
-#include "problems/dwell_time/mode_family.hpp"
+#include "mast/experiments/results/certificate_json.hpp"
+#include "mast/experiments/consensus/mode_family_config.hpp"
+#include "mast/experiments/consensus_tracking/consensus_config.hpp"
+#include "mast/experiments/traffic/traffic_config.hpp"
+#include "mast/experiments/traffic/traffic_kinds.hpp"
+#include "mast/problems/dwell_time/dwell_time_certificate.hpp"
+#include "mast/problems/dwell_time/mode_family.hpp"
 
 namespace mast::experiments {
 namespace {

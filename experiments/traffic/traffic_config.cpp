@@ -1,10 +1,10 @@
-#include "experiments/traffic/traffic_config.hpp"
+#include "mast/experiments/traffic/traffic_config.hpp"
 
 #include <cmath>
 #include <limits>
 #include <sstream>
 
-#include "experiments/consensus_tracking/consensus_config.hpp"
+#include "mast/experiments/consensus_tracking/consensus_config.hpp"
 
 namespace mast::experiments::traffic {
 

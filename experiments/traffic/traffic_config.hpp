@@ -1,5 +1,5 @@
 #pragma once
-// Config tables of the lane-less traffic experiments (thesis 7-8; issue 7), read into the
+// Config tables of the lane-less traffic experiments (thesis 7-8), read into the
 // dynamics/traffic types. Units in the key names; angles in degrees only in keys ending _deg.
 //   [road]        width_m = 12
 //   [cones]       aov_y_deg (0, 180), range_y_m (> 0, omit: unbounded), aov_x_deg (0, 180),
@@ -17,8 +17,8 @@
 #include <nlohmann/json.hpp>
 #include <vector>
 
-#include "dynamics/traffic/lane_less_simulation.hpp"
-#include "experiments/config/config_table.hpp"
+#include "mast/dynamics/traffic/lane_less_simulation.hpp"
+#include "mast/experiments/config/config_table.hpp"
 
 namespace mast::experiments::traffic {
 

@@ -3,7 +3,7 @@
 //   traffic_lane_less   cases S1 (congested, fixed graph) and S3 (sparse, overtaking):
 //                       cones, layers, the X/Y models, switching times, Theorems 8-10 at the
 //                       end state and a Theorem 12 dwell-time certificate
-#include "experiments/runner/experiment.hpp"
+#include "mast/experiments/runner/experiment.hpp"
 
 namespace mast::experiments {
 

@@ -1,4 +1,4 @@
-// Identifiability of the lane-less model (issue 5 item 5): a scene simulated with known
+// Identifiability of the lane-less model: a scene simulated with known
 // parameters ([road], [cones], [model], [simulation], [[vehicles]] as traffic_lane_less), the
 // thesis's camera noise added (8.3.2: 2 m across, 2.4 m along the road) with a new seed per
 // run, the parameters estimated with fitted initial states, and the 2-sigma intervals scored
@@ -10,11 +10,11 @@
 #include <iomanip>
 #include <sstream>
 
-#include "experiments/traffic/traffic_config.hpp"
-#include "experiments/traffic_fit/traffic_fit_config.hpp"
-#include "experiments/traffic_fit/traffic_fit_kinds.hpp"
-#include "fitting/traffic/fit_lane_less.hpp"
-#include "fitting/traffic/synthetic_traffic.hpp"
+#include "mast/experiments/traffic/traffic_config.hpp"
+#include "mast/experiments/traffic_fit/traffic_fit_config.hpp"
+#include "mast/experiments/traffic_fit/traffic_fit_kinds.hpp"
+#include "mast/fitting/traffic/fit_lane_less.hpp"
+#include "mast/fitting/traffic/synthetic_traffic.hpp"
 
 namespace mast::experiments {
 namespace {
@@ -167,7 +167,7 @@ std::unique_ptr<Experiment> parse(const ConfigTable& root) {
 
 ExperimentKind traffic_identifiability_kind() {
   return {"traffic_identifiability",
-          "Issue 5 item 5: lane-less parameters recovered from synthetic data with the thesis's "
+          "Lane-less parameters recovered from synthetic data with the thesis's "
           "camera noise over many seeds; coverage of the 2-sigma intervals and bias",
           parse, "traffic_identifiability.py"};
 }

@@ -1,13 +1,13 @@
-#include "experiments/traffic_fit/traffic_fit_config.hpp"
+#include "mast/experiments/traffic_fit/traffic_fit_config.hpp"
 
 #include <cmath>
 #include <filesystem>
 #include <limits>
 
-#include "experiments/config/config_error.hpp"
-#include "fitting/traffic_data/fcdata_reader.hpp"
-#include "fitting/traffic_data/songdo_reader.hpp"
-#include "solvers/nlp/solver.hpp"
+#include "mast/experiments/config/config_error.hpp"
+#include "mast/fitting/traffic_data/fcdata_reader.hpp"
+#include "mast/fitting/traffic_data/songdo_reader.hpp"
+#include "mast/solvers/nlp/solver.hpp"
 
 namespace mast::experiments::traffic_fit {
 

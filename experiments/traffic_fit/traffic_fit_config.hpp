@@ -1,5 +1,5 @@
 #pragma once
-// Config of the traffic_fit kind (issue 5 item 6). Units in the key names.
+// Config of the traffic_fit kind. Units in the key names.
 //   [data]      file (relative to the config), format = "csv" | "fcdata" | "songdo",
 //               road_width_m (omit: the data's), lane_width_m (fcdata, default 3.5),
 //               road_section (songdo, default "1_2"), fps_hz (songdo, default 29.97)
@@ -23,8 +23,8 @@
 #include <string>
 #include <vector>
 
-#include "experiments/config/config_table.hpp"
-#include "fitting/traffic/fit_lane_less.hpp"
+#include "mast/experiments/config/config_table.hpp"
+#include "mast/fitting/traffic/fit_lane_less.hpp"
 
 namespace mast::experiments::traffic_fit {
 

@@ -1,4 +1,4 @@
-// Identification of the lane-less model on real trajectories (thesis 8.4; issue 5 items 3-4, 6):
+// Identification of the lane-less model on real trajectories (thesis 8.4):
 // calibration windows fit the chosen parameters (Ipopt on exact derivatives; a derivative-free
 // NLopt method side by side), validation windows score the fitted model on data it has not
 // seen, and both are compared with constant-velocity extrapolation and an IDM calibrated the
@@ -8,11 +8,11 @@
 #include <fstream>
 #include <sstream>
 
-#include "experiments/config/config_error.hpp"
-#include "experiments/traffic_fit/traffic_fit_config.hpp"
-#include "experiments/traffic_fit/traffic_fit_kinds.hpp"
-#include "fitting/traffic/fit_lane_less.hpp"
-#include "fitting/traffic/idm_fit.hpp"
+#include "mast/experiments/config/config_error.hpp"
+#include "mast/experiments/traffic_fit/traffic_fit_config.hpp"
+#include "mast/experiments/traffic_fit/traffic_fit_kinds.hpp"
+#include "mast/fitting/traffic/fit_lane_less.hpp"
+#include "mast/fitting/traffic/idm_fit.hpp"
 
 namespace mast::experiments {
 namespace {

@@ -1,5 +1,5 @@
 #pragma once
-// The experiment kinds of thesis 8.3-8.4 identification (issue 5):
+// The experiment kinds of thesis 8.3-8.4 identification:
 //   traffic_fit              the lane-less model's parameters from real trajectories (CSV,
 //                            Treiber's .FCdata, the Songdo drone CSV): calibration windows,
 //                            validation windows, constant-velocity and IDM baselines, metrics
@@ -10,7 +10,7 @@
 #include <nlohmann/json.hpp>
 #include <string>
 
-#include "experiments/runner/experiment.hpp"
+#include "mast/experiments/runner/experiment.hpp"
 
 namespace mast::experiments {
 

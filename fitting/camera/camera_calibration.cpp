@@ -1,4 +1,4 @@
-#include "fitting/camera/camera_calibration.hpp"
+#include "mast/fitting/camera/camera_calibration.hpp"
 
 // Eigen/Core must precede the unsupported module, which does not include it itself.
 #include <Eigen/Core>

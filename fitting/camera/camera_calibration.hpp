@@ -1,6 +1,6 @@
 #pragma once
-// Camera-to-road calibration of the lane-less traffic experiment (thesis 8.3.1-8.3.2; issue 5
-// item 2). Vehicles tracked in the camera image {C} are mapped to the orthographic
+// Camera-to-road calibration of the lane-less traffic experiment (thesis 8.3.1-8.3.2).
+// Vehicles tracked in the camera image {C} are mapped to the orthographic
 // ("satellite") image {L} with polynomials fitted to static markers (lamp posts) on the two
 // road dividers D_1 and D_2, then to metres in mast's road frame (x across the road from its
 // left edge, y along it). See docs/camera_calibration.md.

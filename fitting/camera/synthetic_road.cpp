@@ -1,4 +1,4 @@
-#include "fitting/camera/synthetic_road.hpp"
+#include "mast/fitting/camera/synthetic_road.hpp"
 
 #include <Eigen/Geometry>
 

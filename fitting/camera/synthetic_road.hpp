@@ -22,7 +22,7 @@
 #include <cstdint>
 #include <vector>
 
-#include "fitting/camera/camera_calibration.hpp"
+#include "mast/fitting/camera/camera_calibration.hpp"
 
 namespace mast::fitting {
 

@@ -1,4 +1,4 @@
-#include "fitting/data/csv_table.hpp"
+#include "mast/fitting/data/csv_table.hpp"
 
 #include <charconv>
 #include <stdexcept>

@@ -1,4 +1,4 @@
-#include "fitting/data/flight_log.hpp"
+#include "mast/fitting/data/flight_log.hpp"
 
 #include <charconv>
 #include <cmath>

@@ -15,7 +15,7 @@
 #include <string>
 #include <vector>
 
-#include "fitting/data/csv_table.hpp"
+#include "mast/fitting/data/csv_table.hpp"
 
 namespace mast::fitting {
 

@@ -1,4 +1,4 @@
-#include "fitting/k_theta/fit_k_theta.hpp"
+#include "mast/fitting/k_theta/fit_k_theta.hpp"
 
 #include <algorithm>
 #include <cmath>

@@ -8,9 +8,9 @@
 #include <Eigen/Core>
 #include <string>
 
-#include "problems/quadrotor/k_theta_identification.hpp"
-#include "solvers/nlp/result.hpp"
-#include "solvers/nlp/solver.hpp"
+#include "mast/problems/quadrotor/k_theta_identification.hpp"
+#include "mast/solvers/nlp/result.hpp"
+#include "mast/solvers/nlp/solver.hpp"
 
 namespace mast::fitting {
 

@@ -1,10 +1,10 @@
-#include "fitting/k_theta/simulated_flight_log.hpp"
+#include "mast/fitting/k_theta/simulated_flight_log.hpp"
 
 #include <cmath>
 #include <random>
 #include <stdexcept>
 
-#include "dynamics/quadrotor/quadrotor_simulation.hpp"
+#include "mast/dynamics/quadrotor/quadrotor_simulation.hpp"
 
 namespace mast::fitting {
 namespace {

@@ -12,8 +12,8 @@
 #include <cstdint>
 #include <string>
 
-#include "dynamics/quadrotor/quadrotor_controllers.hpp"
-#include "problems/quadrotor/k_theta_identification.hpp"
+#include "mast/dynamics/quadrotor/quadrotor_controllers.hpp"
+#include "mast/problems/quadrotor/k_theta_identification.hpp"
 
 namespace mast::fitting {
 

@@ -1,4 +1,4 @@
-#include "fitting/traffic/fit_lane_less.hpp"
+#include "mast/fitting/traffic/fit_lane_less.hpp"
 
 #include <Eigen/Cholesky>
 #include <Eigen/LU>
@@ -9,7 +9,7 @@
 #include <sstream>
 #include <stdexcept>
 
-#include "solvers/nlp/autodiff.hpp"
+#include "mast/solvers/nlp/autodiff.hpp"
 
 namespace mast::fitting {
 namespace {

@@ -1,5 +1,5 @@
 #pragma once
-// Identification of the lane-less model from trajectories (issue 5 items 3-4): windows cut from
+// Identification of the lane-less model from trajectories: windows cut from
 // a TrajectorySet become IdentificationCases (problems/traffic/lane_less_identification.hpp),
 // the parameters are estimated with Ipopt on exact derivatives (or any NLopt method, with
 // multiple starts), and predictions are scored with the thesis's metrics (8.4)-(8.7) and the
@@ -14,10 +14,10 @@
 #include <string>
 #include <vector>
 
-#include "fitting/traffic_data/trajectory_set.hpp"
-#include "problems/traffic/lane_less_identification.hpp"
-#include "solvers/nlp/result.hpp"
-#include "solvers/nlp/solver.hpp"
+#include "mast/fitting/traffic_data/trajectory_set.hpp"
+#include "mast/problems/traffic/lane_less_identification.hpp"
+#include "mast/solvers/nlp/result.hpp"
+#include "mast/solvers/nlp/solver.hpp"
 
 namespace mast::fitting {
 
@@ -58,7 +58,7 @@ WindowCase make_window_case(const TrajectorySet& set, const CaseOptions& options
 
 /// Errors along one axis of a prediction (positions at steps 1..K of each modelled vehicle).
 struct AxisErrors {
-  std::vector<double> rms_t;         // m, usual RMS over vehicles at each step (errata 9)
+  std::vector<double> rms_t;         // m, usual RMS over vehicles at each step (errata 9, docs/errata.md)
   std::vector<double> rms_thesis_t;  // m, (8.4) as printed: sqrt(sum e^2) / n_c
   double rmsc = 0;       // m, mean of rms_t over steps (8.5)
   double avg_abs = 0;    // m, (8.6)

@@ -1,4 +1,4 @@
-#include "fitting/traffic/idm_fit.hpp"
+#include "mast/fitting/traffic/idm_fit.hpp"
 
 #include <cmath>
 #include <limits>

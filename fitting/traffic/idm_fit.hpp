@@ -1,5 +1,5 @@
 #pragma once
-// Calibrates the Intelligent Driver Model to observed followers (issue 5 item 4, the
+// Calibrates the Intelligent Driver Model to observed followers (the
 // longitudinal baseline) with the NLP of problems/traffic/idm_calibration.hpp, solved by any
 // mast back-end (Ipopt with exact AD gradients, or an NLopt method, derivative-free or global),
 // and reports the estimate the way fit_k_theta does: Gauss-Newton standard errors from the exact
@@ -22,9 +22,9 @@
 #include <string>
 #include <vector>
 
-#include "problems/traffic/idm_calibration.hpp"
-#include "solvers/nlp/result.hpp"
-#include "solvers/nlp/solver.hpp"
+#include "mast/problems/traffic/idm_calibration.hpp"
+#include "mast/solvers/nlp/result.hpp"
+#include "mast/solvers/nlp/solver.hpp"
 
 namespace mast::fitting {
 

@@ -1,4 +1,4 @@
-#include "fitting/traffic/synthetic_traffic.hpp"
+#include "mast/fitting/traffic/synthetic_traffic.hpp"
 
 #include <algorithm>
 #include <cmath>

@@ -1,5 +1,5 @@
 #pragma once
-// Synthetic identification data (issue 5 item 5): a window simulated by the lane-less model with
+// Synthetic identification data: a window simulated by the lane-less model with
 // known parameters (dynamics/traffic/lane_less_simulation.hpp, graphs rebuilt every step), with
 // independent Gaussian position errors of the camera's size added (thesis 8.3.2: a shake of 10
 // and 12 pixels at 0.2 m per pixel, i.e. standard deviations of 2 m across and 2.4 m along the
@@ -7,8 +7,8 @@
 // estimator, not how well noisy positions reveal who follows whom.
 #include <cstdint>
 
-#include "dynamics/traffic/lane_less_simulation.hpp"
-#include "problems/traffic/lane_less_identification.hpp"
+#include "mast/dynamics/traffic/lane_less_simulation.hpp"
+#include "mast/problems/traffic/lane_less_identification.hpp"
 
 namespace mast::fitting {
 

@@ -17,7 +17,7 @@
 #include <filesystem>
 #include <string>
 
-#include "fitting/traffic_data/trajectory_set.hpp"
+#include "mast/fitting/traffic_data/trajectory_set.hpp"
 
 namespace mast::fitting {
 

@@ -1,5 +1,5 @@
-#include "fitting/traffic_data/songdo_reader.hpp"
-#include "fitting/data/source_messages.hpp"
+#include "mast/fitting/traffic_data/songdo_reader.hpp"
+#include "mast/fitting/data/source_messages.hpp"
 
 #include <algorithm>
 #include <charconv>

@@ -1,6 +1,6 @@
 #pragma once
-// Multi-vehicle trajectories on a road, in the frame of the lane-less model (thesis 8.1-8.3;
-// issue 5 item 1): y along the road (direction of travel), x across it from the left edge.
+// Multi-vehicle trajectories on a road, in the frame of the lane-less model (thesis 8.1-8.3):
+// y along the road (direction of travel), x across it from the left edge.
 // Schema of the CSV form: docs/trajectory_schema.md.
 //
 //   required columns: id, t (s), x (m, across), y (m, along)
@@ -14,7 +14,7 @@
 #include <string>
 #include <vector>
 
-#include "fitting/data/csv_table.hpp"
+#include "mast/fitting/data/csv_table.hpp"
 
 namespace mast::fitting {
 

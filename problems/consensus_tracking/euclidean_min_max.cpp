@@ -3,7 +3,7 @@
 // runs over a fixed-size vector); nothing here indexes out of range.
 #pragma GCC diagnostic ignored "-Waggressive-loop-optimizations"
 
-#include "problems/consensus_tracking/euclidean_min_max.hpp"
+#include "mast/problems/consensus_tracking/euclidean_min_max.hpp"
 
 #include <algorithm>
 #include <cmath>
@@ -12,10 +12,10 @@
 #include <stdexcept>
 #include <utility>
 
-#include "dynamics/double_integrator.hpp"
-#include "problems/time_optimal/min_time_problem.hpp"
-#include "solvers/closed_form/min_max_pursuit.hpp"
-#include "solvers/closed_form/time_optimal_transfer.hpp"
+#include "mast/dynamics/double_integrator.hpp"
+#include "mast/problems/time_optimal/min_time_problem.hpp"
+#include "mast/solvers/closed_form/min_max_pursuit.hpp"
+#include "mast/solvers/closed_form/time_optimal_transfer.hpp"
 
 namespace mast::problems {
 

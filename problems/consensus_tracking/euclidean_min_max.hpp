@@ -18,10 +18,10 @@
 #include <string>
 #include <vector>
 
-#include "problems/time_optimal/collocation_defects.hpp"
-#include "solvers/nlp/problem.hpp"
-#include "solvers/nlp/result.hpp"
-#include "solvers/nlp/solver.hpp"
+#include "mast/problems/time_optimal/collocation_defects.hpp"
+#include "mast/solvers/nlp/problem.hpp"
+#include "mast/solvers/nlp/result.hpp"
+#include "mast/solvers/nlp/solver.hpp"
 
 namespace mast::problems {
 

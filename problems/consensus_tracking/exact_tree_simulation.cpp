@@ -1,4 +1,4 @@
-#include "problems/consensus_tracking/exact_tree_simulation.hpp"
+#include "mast/problems/consensus_tracking/exact_tree_simulation.hpp"
 
 #include <algorithm>
 #include <cmath>

@@ -21,8 +21,8 @@
 #include <string>
 #include <vector>
 
-#include "dynamics/piecewise_constant_input.hpp"
-#include "problems/consensus_tracking/pursuit_tree.hpp"
+#include "mast/dynamics/piecewise_constant_input.hpp"
+#include "mast/problems/consensus_tracking/pursuit_tree.hpp"
 
 namespace mast::problems {
 

@@ -3,7 +3,7 @@
 // unit (the loop runs over a fixed-size 2-vector); nothing here indexes out of range.
 #pragma GCC diagnostic ignored "-Waggressive-loop-optimizations"
 
-#include "problems/consensus_tracking/follower_min_time.hpp"
+#include "mast/problems/consensus_tracking/follower_min_time.hpp"
 
 #include <Eigen/SparseCore>
 #include <algorithm>
@@ -13,9 +13,9 @@
 #include <stdexcept>
 #include <utility>
 
-#include "dynamics/double_integrator.hpp"
-#include "problems/time_optimal/min_time_problem.hpp"
-#include "solvers/nlp/linear.hpp"
+#include "mast/dynamics/double_integrator.hpp"
+#include "mast/problems/time_optimal/min_time_problem.hpp"
+#include "mast/solvers/nlp/linear.hpp"
 
 namespace mast::problems {
 

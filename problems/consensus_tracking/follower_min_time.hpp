@@ -32,10 +32,10 @@
 #include <string>
 #include <vector>
 
-#include "dynamics/piecewise_constant_input.hpp"
-#include "problems/time_optimal/collocation_defects.hpp"
-#include "solvers/nlp/result.hpp"
-#include "solvers/nlp/solver.hpp"
+#include "mast/dynamics/piecewise_constant_input.hpp"
+#include "mast/problems/time_optimal/collocation_defects.hpp"
+#include "mast/solvers/nlp/result.hpp"
+#include "mast/solvers/nlp/solver.hpp"
 
 namespace mast::problems {
 

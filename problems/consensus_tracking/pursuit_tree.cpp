@@ -1,4 +1,4 @@
-#include "problems/consensus_tracking/pursuit_tree.hpp"
+#include "mast/problems/consensus_tracking/pursuit_tree.hpp"
 
 #include <algorithm>
 #include <cmath>
@@ -7,7 +7,7 @@
 #include <stdexcept>
 #include <utility>
 
-#include "dynamics/graphs/communication_graph.hpp"
+#include "mast/dynamics/graphs/communication_graph.hpp"
 
 namespace mast::problems {
 namespace {

@@ -20,7 +20,7 @@
 #include <string>
 #include <vector>
 
-#include "solvers/closed_form/min_max_pursuit.hpp"
+#include "mast/solvers/closed_form/min_max_pursuit.hpp"
 
 namespace mast::problems {
 

@@ -1,4 +1,4 @@
-#include "problems/consensus_tracking/sampled_tree_simulation.hpp"
+#include "mast/problems/consensus_tracking/sampled_tree_simulation.hpp"
 
 #include <algorithm>
 #include <cmath>
@@ -7,7 +7,7 @@
 #include <string>
 #include <utility>
 
-#include "solvers/closed_form/min_max_pursuit.hpp"
+#include "mast/solvers/closed_form/min_max_pursuit.hpp"
 
 namespace mast::problems {
 namespace {

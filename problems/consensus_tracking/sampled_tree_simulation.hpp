@@ -1,7 +1,7 @@
 #pragma once
 // Sampled-data min-max consensus tracking on one axis: thesis (5.3) with the implementation of
-// 5.6.2 (safe distance and PID hand-off) and the constants of the thesis's code (DESIGN.md
-// errata 12). 2-D runs use two independent simulations, one per axis, as the thesis does.
+// 5.6.2 (safe distance and PID hand-off) and the constants of the thesis's code (errata 12,
+// docs/errata.md). 2-D runs use two independent simulations, one per axis, as the thesis does.
 //
 // Model. Agent a_0 (the leader) plays a PiecewiseConstantInput u_0 with |u_0| <= beta_0. Every
 // follower a_i samples at t_k = k T_s its error to the formation point behind its parent,
@@ -47,8 +47,8 @@
 #include <limits>
 #include <vector>
 
-#include "dynamics/piecewise_constant_input.hpp"
-#include "problems/consensus_tracking/pursuit_tree.hpp"
+#include "mast/dynamics/piecewise_constant_input.hpp"
+#include "mast/problems/consensus_tracking/pursuit_tree.hpp"
 
 namespace mast::problems {
 

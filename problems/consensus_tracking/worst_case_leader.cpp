@@ -1,14 +1,14 @@
-#include "problems/consensus_tracking/worst_case_leader.hpp"
+#include "mast/problems/consensus_tracking/worst_case_leader.hpp"
 
 #include <functional>
 #include <memory>
 #include <random>
 #include <stdexcept>
 
-#include "problems/consensus_tracking/exact_tree_simulation.hpp"
-#include "solvers/nlp/function_cost.hpp"
-#include "solvers/nlp/problem.hpp"
-#include "solvers/nlp/solver.hpp"
+#include "mast/problems/consensus_tracking/exact_tree_simulation.hpp"
+#include "mast/solvers/nlp/function_cost.hpp"
+#include "mast/solvers/nlp/problem.hpp"
+#include "mast/solvers/nlp/solver.hpp"
 
 namespace mast::problems {
 namespace {

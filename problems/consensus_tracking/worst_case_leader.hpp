@@ -1,5 +1,5 @@
 #pragma once
-// The worst-case leader, found numerically (issue: "verify the min-max claim, do not trust it"):
+// The worst-case leader, found numerically (to verify the min-max claim rather than trust it):
 // maximise the capture time of one link, or the consensus time of the whole tree, over leader
 // inputs |u_0| <= beta_0, with the closed-form law (5.5)-(5.6) in the loop, simulated exactly by
 // simulate_tree_exact. Two parameterisations, each searched globally then polished:
@@ -19,9 +19,9 @@
 #include <string>
 #include <vector>
 
-#include "dynamics/piecewise_constant_input.hpp"
-#include "problems/consensus_tracking/pursuit_tree.hpp"
-#include "solvers/nlp/result.hpp"
+#include "mast/dynamics/piecewise_constant_input.hpp"
+#include "mast/problems/consensus_tracking/pursuit_tree.hpp"
+#include "mast/solvers/nlp/result.hpp"
 
 namespace mast::problems {
 

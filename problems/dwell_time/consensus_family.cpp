@@ -1,4 +1,4 @@
-#include "problems/dwell_time/consensus_family.hpp"
+#include "mast/problems/dwell_time/consensus_family.hpp"
 
 #include <Eigen/Eigenvalues>
 #include <Eigen/LU>

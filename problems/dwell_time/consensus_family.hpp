@@ -16,8 +16,8 @@
 #include <string>
 #include <vector>
 
-#include "dynamics/consensus/consensus_network.hpp"
-#include "problems/dwell_time/mode_family.hpp"
+#include "mast/dynamics/consensus/consensus_network.hpp"
+#include "mast/problems/dwell_time/mode_family.hpp"
 
 namespace mast::problems {
 

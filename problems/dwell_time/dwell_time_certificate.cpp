@@ -1,4 +1,4 @@
-#include "problems/dwell_time/dwell_time_certificate.hpp"
+#include "mast/problems/dwell_time/dwell_time_certificate.hpp"
 
 #include <algorithm>
 #include <stdexcept>

@@ -1,5 +1,5 @@
 #pragma once
-// Every dwell-time certificate of issue 4 for one family, in one call: the Morse bound (a), its
+// Every dwell-time certificate for one family, in one call: the Morse bound (a), its
 // Lyapunov version (b), the Geromel-Colaneri LMI (c), the common quadratic Lyapunov test (d) and
 // the lower bound from unstable periodic switching (e), with a verdict.
 //
@@ -12,11 +12,11 @@
 #include <string>
 #include <vector>
 
-#include "problems/dwell_time/geromel_colaneri.hpp"
-#include "problems/dwell_time/lyapunov_bound.hpp"
-#include "problems/dwell_time/mode_family.hpp"
-#include "problems/dwell_time/morse_bound.hpp"
-#include "problems/dwell_time/switching_lower_bound.hpp"
+#include "mast/problems/dwell_time/geromel_colaneri.hpp"
+#include "mast/problems/dwell_time/lyapunov_bound.hpp"
+#include "mast/problems/dwell_time/mode_family.hpp"
+#include "mast/problems/dwell_time/morse_bound.hpp"
+#include "mast/problems/dwell_time/switching_lower_bound.hpp"
 
 namespace mast::problems {
 

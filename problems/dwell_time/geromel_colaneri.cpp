@@ -1,4 +1,4 @@
-#include "problems/dwell_time/geromel_colaneri.hpp"
+#include "mast/problems/dwell_time/geromel_colaneri.hpp"
 
 #include <Eigen/Eigenvalues>
 #include <cmath>
@@ -7,8 +7,8 @@
 #include <stdexcept>
 #include <unsupported/Eigen/MatrixFunctions>
 
-#include "problems/dwell_time/morse_bound.hpp"
-#include "solvers/sdp/lmi_problem.hpp"
+#include "mast/problems/dwell_time/morse_bound.hpp"
+#include "mast/solvers/sdp/lmi_problem.hpp"
 
 namespace mast::problems {
 namespace {

@@ -1,5 +1,5 @@
 #pragma once
-// LMI dwell-time certificates (issue 4, (c) and (d)), solved with CSDP through solvers/sdp/.
+// LMI dwell-time certificates (c) and (d), solved with CSDP through solvers/sdp/.
 //
 // (c) Geromel & Colaneri (SIAM J. Control Optim. 45(5), 2006): Hurwitz modes A_1..A_m
 // switching with every interval >= T are globally asymptotically stable if there are P_i ≻ 0 with
@@ -19,8 +19,8 @@
 #include <string>
 #include <vector>
 
-#include "problems/dwell_time/lyapunov_basis.hpp"
-#include "solvers/sdp/lmi_solve.hpp"
+#include "mast/problems/dwell_time/lyapunov_basis.hpp"
+#include "mast/solvers/sdp/lmi_solve.hpp"
 
 namespace mast::problems {
 

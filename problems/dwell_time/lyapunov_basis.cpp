@@ -1,4 +1,4 @@
-#include "problems/dwell_time/lyapunov_basis.hpp"
+#include "mast/problems/dwell_time/lyapunov_basis.hpp"
 
 #include <Eigen/Eigenvalues>
 #include <cmath>

@@ -1,5 +1,5 @@
 #pragma once
-// Small bases of Lyapunov matrices for the LMIs of large families (issue 4: consensus of 50
+// Small bases of Lyapunov matrices for the LMIs of large families (consensus of 50
 // agents, dimension 98, where a full symmetric P_i has 4,851 unknowns per mode).
 //
 // For a second-order mode [[0, I], [-K, -gamma I]] with H K symmetric (SecondOrderMode), every
@@ -18,7 +18,7 @@
 #include <Eigen/Core>
 #include <vector>
 
-#include "problems/dwell_time/mode_family.hpp"
+#include "mast/problems/dwell_time/mode_family.hpp"
 
 namespace mast::problems {
 

@@ -1,12 +1,12 @@
-#include "problems/dwell_time/lyapunov_bound.hpp"
+#include "mast/problems/dwell_time/lyapunov_bound.hpp"
 
 #include <Eigen/Eigenvalues>
 #include <cmath>
 #include <limits>
 #include <stdexcept>
 
-#include "problems/dwell_time/morse_bound.hpp"
-#include "solvers/sdp/lmi_solve.hpp"
+#include "mast/problems/dwell_time/morse_bound.hpp"
+#include "mast/solvers/sdp/lmi_solve.hpp"
 
 namespace mast::problems {
 namespace {

@@ -1,5 +1,5 @@
 #pragma once
-// The Lyapunov-function version of the Morse bound (issue 4, (b)). For a mode A and chi > 0, a
+// The Lyapunov-function version of the Morse bound (certificate (b)). For a mode A and chi > 0, a
 // P with I ⪯ P ⪯ kappa I and A'P + P A + 2 chi P ⪯ 0 gives, with V = x'P x, V' <= -2 chi V, so
 //   ||exp(A t)|| <= sqrt(kappa) exp(-chi t),   i.e. alpha = ln(kappa) / 2.
 // For each chi the smallest kappa is an SDP (solved with CSDP); alpha(chi) / chi is then
@@ -14,7 +14,7 @@
 #include <string>
 #include <vector>
 
-#include "problems/dwell_time/mode_family.hpp"
+#include "mast/problems/dwell_time/mode_family.hpp"
 
 namespace mast::problems {
 

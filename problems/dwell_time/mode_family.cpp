@@ -1,8 +1,8 @@
-#include "problems/dwell_time/mode_family.hpp"
+#include "mast/problems/dwell_time/mode_family.hpp"
 
 #include <stdexcept>
 
-#include "problems/dwell_time/morse_bound.hpp"
+#include "mast/problems/dwell_time/morse_bound.hpp"
 
 namespace mast::problems {
 

@@ -1,4 +1,4 @@
-#include "problems/dwell_time/morse_bound.hpp"
+#include "mast/problems/dwell_time/morse_bound.hpp"
 
 #include <Eigen/Eigenvalues>
 #include <complex>

@@ -9,7 +9,7 @@
 // chi is quasiconvex on (0, -a) and a golden-section search finds its minimum; the inner supremum
 // over t (which can have many local maxima when the mode oscillates) is scanned on a grid fine for
 // the fastest rotation up to the time the eigenvector bound rules out, and each local maximum is
-// refined by golden section. This is the "Morse" bound of the issue ((a)).
+// refined by golden section. This is the "Morse" bound, certificate (a) of dwell_time_certificate.hpp.
 #include <Eigen/Core>
 #include <string>
 #include <vector>

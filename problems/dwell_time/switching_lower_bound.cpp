@@ -1,4 +1,4 @@
-#include "problems/dwell_time/switching_lower_bound.hpp"
+#include "mast/problems/dwell_time/switching_lower_bound.hpp"
 
 #include <Eigen/Eigenvalues>
 #include <algorithm>
@@ -8,10 +8,10 @@
 #include <stdexcept>
 #include <unsupported/Eigen/MatrixFunctions>
 
-#include "problems/dwell_time/morse_bound.hpp"
-#include "solvers/nlp/function_cost.hpp"
-#include "solvers/nlp/problem.hpp"
-#include "solvers/nlp/solver.hpp"
+#include "mast/problems/dwell_time/morse_bound.hpp"
+#include "mast/solvers/nlp/function_cost.hpp"
+#include "mast/solvers/nlp/problem.hpp"
+#include "mast/solvers/nlp/solver.hpp"
 
 namespace mast::problems {
 namespace {

@@ -1,5 +1,5 @@
 #pragma once
-// A lower bound on the dwell time any certificate can give (issue 4, (e)): the largest tau for
+// A lower bound on the dwell time any certificate can give (certificate (e)): the largest tau for
 // which some periodic switching sequence, every interval >= tau, is unstable, i.e. the spectral
 // radius of its monodromy matrix prod_k exp(A_{i_k} t_k) exceeds 1. Such a sequence repeated for
 // ever diverges, so no valid dwell-time bound can be below tau.

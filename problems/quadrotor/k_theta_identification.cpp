@@ -1,4 +1,4 @@
-#include "problems/quadrotor/k_theta_identification.hpp"
+#include "mast/problems/quadrotor/k_theta_identification.hpp"
 
 #include <algorithm>
 #include <Eigen/QR>
@@ -8,7 +8,7 @@
 #include <mutex>
 #include <stdexcept>
 
-#include "solvers/nlp/autodiff.hpp"
+#include "mast/solvers/nlp/autodiff.hpp"
 #include <unsupported/Eigen/AutoDiff>
 
 namespace mast::problems {

@@ -28,7 +28,7 @@
 #include <string>
 #include <vector>
 
-#include "solvers/nlp/problem.hpp"
+#include "mast/solvers/nlp/problem.hpp"
 
 namespace mast::problems {
 

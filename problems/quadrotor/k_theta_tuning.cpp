@@ -1,12 +1,12 @@
-#include "problems/quadrotor/k_theta_tuning.hpp"
+#include "mast/problems/quadrotor/k_theta_tuning.hpp"
 
 #include <algorithm>
 #include <cmath>
 #include <stdexcept>
 
-#include "dynamics/quadrotor/quadrotor_simulation.hpp"
-#include "problems/quadrotor/time_optimal_outer_loop.hpp"
-#include "solvers/closed_form/switching_curve.hpp"
+#include "mast/dynamics/quadrotor/quadrotor_simulation.hpp"
+#include "mast/problems/quadrotor/time_optimal_outer_loop.hpp"
+#include "mast/solvers/closed_form/switching_curve.hpp"
 
 namespace mast::problems {
 namespace {

@@ -16,7 +16,7 @@
 #include <string>
 #include <vector>
 
-#include "dynamics/quadrotor/quadrotor_parameters.hpp"
+#include "mast/dynamics/quadrotor/quadrotor_parameters.hpp"
 
 namespace mast::problems {
 

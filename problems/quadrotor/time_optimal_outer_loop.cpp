@@ -1,10 +1,10 @@
-#include "problems/quadrotor/time_optimal_outer_loop.hpp"
+#include "mast/problems/quadrotor/time_optimal_outer_loop.hpp"
 
 #include <cmath>
 #include <stdexcept>
 #include <string>
 
-#include "solvers/closed_form/switching_curve.hpp"
+#include "mast/solvers/closed_form/switching_curve.hpp"
 
 namespace mast::problems {
 

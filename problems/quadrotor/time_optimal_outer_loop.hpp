@@ -1,8 +1,8 @@
 #pragma once
 // The time-optimal outer loop of thesis 3.3.3 on the quadrotor: per axis of the vehicle frame,
-// (3.19)-(3.20) with errata 2 kept apart: the switching curve uses the law's ACCELERATION bound
-// k_theta_law * beta (m/s^2), the command is the ATTITUDE +-beta (rad). A wrong k_theta_law is
-// exactly the tuning problem of Fig. 3.4.
+// (3.19)-(3.20) with errata 2 (docs/errata.md) kept apart: the switching curve uses the law's
+// ACCELERATION bound k_theta_law * beta (m/s^2), the command is the ATTITUDE +-beta (rad). A wrong
+// k_theta_law is exactly the tuning problem of Fig. 3.4.
 //
 // Near the target the bang-bang law chatters; like the thesis's code (errata 12: a latched PID
 // hand-off within 0.1 m) each axis hands over, latched, to the PD position loop (3.15)-(3.16)
@@ -11,7 +11,7 @@
 #include <algorithm>
 #include <array>
 
-#include "dynamics/quadrotor/quadrotor_simulation.hpp"
+#include "mast/dynamics/quadrotor/quadrotor_simulation.hpp"
 
 namespace mast::problems {
 

@@ -1,4 +1,4 @@
-#include "problems/reference/reference_problem.hpp"
+#include "mast/problems/reference/reference_problem.hpp"
 
 namespace mast::problems::reference {
 

@@ -4,8 +4,8 @@
 #include <cmath>
 #include <numbers>
 
-#include "problems/reference/reference_problem.hpp"
-#include "solvers/nlp/autodiff.hpp"
+#include "mast/problems/reference/reference_problem.hpp"
+#include "mast/solvers/nlp/autodiff.hpp"
 
 namespace mast::problems::reference {
 

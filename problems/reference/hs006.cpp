@@ -1,7 +1,7 @@
 // Hock-Schittkowski 6: min (1 - x1)^2  s.t.  10 (x2 - x1^2) = 0;  x0 = (-1.2, 1),
 // f* = 0 at (1, 1). Rosenbrock's valley turned into an equality constraint.
-#include "problems/reference/reference_problem.hpp"
-#include "solvers/nlp/autodiff.hpp"
+#include "mast/problems/reference/reference_problem.hpp"
+#include "mast/solvers/nlp/autodiff.hpp"
 
 namespace mast::problems::reference {
 

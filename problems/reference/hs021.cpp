@@ -1,7 +1,7 @@
 // Hock-Schittkowski 21: min 0.01 x1^2 + x2^2 - 100  s.t.  10 x1 - x2 - 10 >= 0,
 // 2 <= x1 <= 50, -50 <= x2 <= 50;  f* = -99.96 at (2, 0), where the bound x1 >= 2 is active.
-#include "problems/reference/reference_problem.hpp"
-#include "solvers/nlp/autodiff.hpp"
+#include "mast/problems/reference/reference_problem.hpp"
+#include "mast/solvers/nlp/autodiff.hpp"
 
 namespace mast::problems::reference {
 

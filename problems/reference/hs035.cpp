@@ -1,7 +1,7 @@
 // Hock-Schittkowski 35 (Beale): min 9 - 8x1 - 6x2 - 4x3 + 2x1^2 + 2x2^2 + x3^2 + 2x1x2 + 2x1x3
 // s.t. 3 - x1 - x2 - 2x3 >= 0, x >= 0;  x0 = (0.5, 0.5, 0.5), f* = 1/9 at (4/3, 7/9, 4/9).
-#include "problems/reference/reference_problem.hpp"
-#include "solvers/nlp/autodiff.hpp"
+#include "mast/problems/reference/reference_problem.hpp"
+#include "mast/solvers/nlp/autodiff.hpp"
 
 namespace mast::problems::reference {
 

@@ -1,8 +1,8 @@
 // Hock-Schittkowski 38 (Colville): min 100 (x2 - x1^2)^2 + (1 - x1)^2 + 90 (x4 - x3^2)^2
 // + (1 - x3)^2 + 10.1 ((x2 - 1)^2 + (x4 - 1)^2) + 19.8 (x2 - 1)(x4 - 1),  -10 <= x <= 10;
 // x0 = (-3, -1, -3, -1), f* = 0 at (1, 1, 1, 1). Two coupled Rosenbrock valleys, bounds only.
-#include "problems/reference/reference_problem.hpp"
-#include "solvers/nlp/autodiff.hpp"
+#include "mast/problems/reference/reference_problem.hpp"
+#include "mast/solvers/nlp/autodiff.hpp"
 
 namespace mast::problems::reference {
 

@@ -2,8 +2,8 @@
 // x0 = (0.8, 0.8, 0.8, 0.8), f* = -0.25 at (2^(-1/3), 2^(-1/2), 2^(-11/12), 2^(-1/4)).
 #include <cmath>
 
-#include "problems/reference/reference_problem.hpp"
-#include "solvers/nlp/autodiff.hpp"
+#include "mast/problems/reference/reference_problem.hpp"
+#include "mast/solvers/nlp/autodiff.hpp"
 
 namespace mast::problems::reference {
 

@@ -1,8 +1,8 @@
 // Hock-Schittkowski 71: min x1 x4 (x1 + x2 + x3) + x3  s.t.  x1 x2 x3 x4 >= 25,
 // x1^2 + x2^2 + x3^2 + x4^2 = 40, 1 <= x <= 5;  x0 = (1, 5, 5, 1),
 // f* = 17.0140173 at (1, 4.7429994, 3.8211503, 1.3794082).
-#include "problems/reference/reference_problem.hpp"
-#include "solvers/nlp/autodiff.hpp"
+#include "mast/problems/reference/reference_problem.hpp"
+#include "mast/solvers/nlp/autodiff.hpp"
 
 namespace mast::problems::reference {
 

@@ -1,7 +1,7 @@
 // Rosenbrock's banana valley: f = 100 (x2 - x1^2)^2 + (1 - x1)^2, unconstrained,
 // x0 = (-1.2, 1), f* = 0 at (1, 1). A curved valley that punishes poor step control.
-#include "problems/reference/reference_problem.hpp"
-#include "solvers/nlp/autodiff.hpp"
+#include "mast/problems/reference/reference_problem.hpp"
+#include "mast/solvers/nlp/autodiff.hpp"
 
 namespace mast::problems::reference {
 

@@ -12,7 +12,7 @@
 #include <string>
 #include <vector>
 
-#include "solvers/nlp/blocks.hpp"
+#include "mast/solvers/nlp/blocks.hpp"
 
 namespace mast::problems {
 

@@ -1,11 +1,11 @@
-#include "problems/time_optimal/double_integrator_collocation.hpp"
+#include "mast/problems/time_optimal/double_integrator_collocation.hpp"
 
 #include <algorithm>
 #include <cmath>
 #include <stdexcept>
 #include <utility>
 
-#include "dynamics/double_integrator.hpp"
+#include "mast/dynamics/double_integrator.hpp"
 
 namespace mast::problems {
 

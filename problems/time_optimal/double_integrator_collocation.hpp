@@ -6,8 +6,8 @@
 #include <string>
 #include <vector>
 
-#include "problems/time_optimal/min_time_problem.hpp"
-#include "solvers/nlp/solver.hpp"
+#include "mast/problems/time_optimal/min_time_problem.hpp"
+#include "mast/solvers/nlp/solver.hpp"
 
 namespace mast::problems {
 

@@ -15,7 +15,8 @@
 //     with the equivalent input -a_law sign(v - vf) (Filippov) and reports the time spent so in
 //     sliding_time. The sampled-data mode (sampled_feedback_simulation.hpp) shows the chatter as
 //     real switches at the loop rate.
-// All accelerations here are in m/s^2 (DESIGN.md errata 2): a pitch command would be u / k_theta.
+// All accelerations here are in m/s^2 (errata 2, docs/errata.md): a pitch command would be
+// u / k_theta.
 #include <array>
 #include <string>
 #include <vector>

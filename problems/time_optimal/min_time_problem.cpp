@@ -1,4 +1,4 @@
-#include "problems/time_optimal/min_time_problem.hpp"
+#include "mast/problems/time_optimal/min_time_problem.hpp"
 
 #include <cmath>
 

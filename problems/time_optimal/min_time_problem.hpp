@@ -7,8 +7,8 @@
 #include <stdexcept>
 #include <string>
 
-#include "problems/time_optimal/collocation_defects.hpp"
-#include "solvers/nlp/problem.hpp"
+#include "mast/problems/time_optimal/collocation_defects.hpp"
+#include "mast/solvers/nlp/problem.hpp"
 
 namespace mast::problems {
 

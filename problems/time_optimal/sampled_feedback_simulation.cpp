@@ -1,13 +1,13 @@
-#include "problems/time_optimal/sampled_feedback_simulation.hpp"
+#include "mast/problems/time_optimal/sampled_feedback_simulation.hpp"
 
 #include <cmath>
 #include <sstream>
 #include <stdexcept>
 #include <string>
 
-#include "dynamics/double_integrator.hpp"
-#include "dynamics/integrators/dormand_prince.hpp"
-#include "solvers/closed_form/switching_curve.hpp"
+#include "mast/dynamics/double_integrator.hpp"
+#include "mast/dynamics/integrators/dormand_prince.hpp"
+#include "mast/solvers/closed_form/switching_curve.hpp"
 
 namespace mast::problems {
 

@@ -1,15 +1,16 @@
 #pragma once
 // Sampled-data closed loop: the outer loop evaluates the time-optimal law (3.20) every
-// control_period (100 Hz in the thesis's code, errata 12) and holds the command in between (zero-
-// order hold); the plant is the multi-axis double integrator, integrated exactly across each hold
-// by Dormand-Prince (the input is constant there). An axis whose state is inside the tolerance
-// ball at a sample is handed off (latched, u = 0 afterwards: the thesis switches to a PID within
-// 0.1 m), and the run ends when every axis has been handed off, at t_max, or when an axis needs
-// more than max_switches. A switch is a change of the commanded sign between samples, so the
-// chatter of a mistuned law (a_plant > a_law) shows up as many switches at the loop rate.
+// control_period (100 Hz in the thesis's code, errata 12 of docs/errata.md) and holds the
+// command in between (zero-order hold); the plant is the multi-axis double integrator,
+// integrated exactly across each hold by Dormand-Prince (the input is constant there). An axis
+// whose state is inside the tolerance ball at a sample is handed off (latched, u = 0 afterwards:
+// the thesis switches to a PID within 0.1 m), and the run ends when every axis has been handed
+// off, at t_max, or when an axis needs more than max_switches. A switch is a change of the
+// commanded sign between samples, so the chatter of a mistuned law (a_plant > a_law) shows up as
+// many switches at the loop rate.
 #include <array>
 
-#include "problems/time_optimal/feedback_simulation.hpp"
+#include "mast/problems/time_optimal/feedback_simulation.hpp"
 
 namespace mast::problems {
 

@@ -1,4 +1,4 @@
-#include "problems/traffic/idm_calibration.hpp"
+#include "mast/problems/traffic/idm_calibration.hpp"
 
 #include <algorithm>
 #include <limits>

@@ -1,7 +1,8 @@
 #pragma once
-// Intelligent Driver Model (IDM) calibration as an NLP: the longitudinal baseline of issue 5
-// item 4, calibrated "the same way" as mast's k_theta identification (templated residuals, one
-// scaled variable block, an autodiff cost, Gauss-Newton standard errors from the exact Jacobian).
+// Intelligent Driver Model (IDM) calibration as an NLP: the longitudinal baseline of traffic
+// identification, calibrated "the same way" as mast's k_theta identification (templated residuals,
+// one scaled variable block, an autodiff cost, Gauss-Newton standard errors from the exact
+// Jacobian).
 //
 // Model (Treiber, Hennecke and Helbing 2000; Treiber and Kesting, Traffic Flow Dynamics, 2013):
 //   dv/dt = a [1 - (v/v0)^delta - (s*(v, dv)/s)^2],   delta = 4 (fixed),
@@ -31,8 +32,8 @@
 #include <string>
 #include <vector>
 
-#include "solvers/nlp/autodiff.hpp"
-#include "solvers/nlp/problem.hpp"
+#include "mast/solvers/nlp/autodiff.hpp"
+#include "mast/solvers/nlp/problem.hpp"
 
 namespace mast::problems {
 

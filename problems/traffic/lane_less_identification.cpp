@@ -1,4 +1,4 @@
-#include "problems/traffic/lane_less_identification.hpp"
+#include "mast/problems/traffic/lane_less_identification.hpp"
 
 #include <cmath>
 #include <memory>
@@ -6,8 +6,8 @@
 #include <sstream>
 #include <stdexcept>
 
-#include "dynamics/integrators/rk4.hpp"
-#include "solvers/nlp/autodiff.hpp"
+#include "mast/dynamics/integrators/rk4.hpp"
+#include "mast/solvers/nlp/autodiff.hpp"
 
 namespace mast::problems {
 namespace {

@@ -1,6 +1,6 @@
 #pragma once
 // Identification of the lane-less model's parameters from trajectories (thesis 8.4, where they
-// were "chosen manually by trial and error"; issue 5 item 3).
+// were "chosen manually by trial and error").
 //
 // A case is a window of observed traffic: the modelled vehicles start from their observed
 // states (or from fitted initial states), the others are replayed from the data, and the
@@ -21,12 +21,12 @@
 #include <string>
 #include <vector>
 
-#include "dynamics/traffic/influence_graphs.hpp"
-#include "dynamics/traffic/lane_less_model.hpp"
-#include "dynamics/traffic/lane_less_simulation.hpp"
-#include "dynamics/traffic/traffic_scene.hpp"
-#include "solvers/nlp/autodiff.hpp"
-#include "solvers/nlp/problem.hpp"
+#include "mast/dynamics/traffic/influence_graphs.hpp"
+#include "mast/dynamics/traffic/lane_less_model.hpp"
+#include "mast/dynamics/traffic/lane_less_simulation.hpp"
+#include "mast/dynamics/traffic/traffic_scene.hpp"
+#include "mast/solvers/nlp/autodiff.hpp"
+#include "mast/solvers/nlp/problem.hpp"
 
 namespace mast::problems {
 

@@ -1,5 +1,5 @@
 #!/usr/bin/env bash
-# The lane-less scale case side by side on this machine (issue 7 item 7): mast's simulator
+# The lane-less scale case side by side on this machine: mast's simulator
 # (LaneLessScaleCase in tests/benchmarks/bench_traffic.cpp) and SUMO's sublane model
 # (scripts/bench/sumo_scale_case.py): a straight one-way road 20 km x 12 m, 10,000 vehicles
 # (70 % cars 4.5 m x 1.8 m, 30 % motorcycles 2.0 m x 0.8 m), 60 s at 10 Hz. Both run one after

@@ -1,5 +1,5 @@
 // Validation, the existence check (5.8) and the worst-case capture time of min_max_pursuit.hpp.
-#include "solvers/closed_form/min_max_pursuit.hpp"
+#include "mast/solvers/closed_form/min_max_pursuit.hpp"
 
 #include <cmath>
 #include <limits>

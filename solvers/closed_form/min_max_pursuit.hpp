@@ -1,6 +1,6 @@
 #pragma once
 // Min-max time pursuit of one follower a_i against its parent a_p, per axis: thesis 5.5,
-// (5.5)-(5.8), with DESIGN.md errata 1, 3 and 11.
+// (5.5)-(5.8), with errata 1, 3 and 11 (docs/errata.md).
 //
 // State: the difference z = x_i - x_p, zdot = v_i - v_p of one axis, with z'' = u_i - u_p (5.4),
 // |u_i| <= beta_i, |u_p| <= beta_p. Both bounds are ACCELERATIONS in m/s^2; they are called
@@ -35,8 +35,8 @@
 // with validate_pursuit_link. check_pursuit_existence and worst_case_capture validate.
 #include <string>
 
-#include "solvers/closed_form/switching_curve.hpp"
-#include "solvers/closed_form/time_optimal_transfer.hpp"
+#include "mast/solvers/closed_form/switching_curve.hpp"
+#include "mast/solvers/closed_form/time_optimal_transfer.hpp"
 
 namespace mast::solvers {
 

@@ -1,9 +1,9 @@
 #pragma once
 // Switching function and time-optimal feedback law of the double integrator x'' = u, |u| <= a,
 // towards a target state (xf, vf). Thesis (3.19)-(3.20), generalised to the target and with the
-// two meanings of u kept apart (DESIGN.md errata 2): everything here is an ACCELERATION in m/s^2
-// and `a` is the acceleration bound (k_theta * beta in the thesis). A pitch command would be
-// u / k_theta; that conversion belongs to the quadrotor code, not here.
+// two meanings of u kept apart (errata 2, docs/errata.md): everything here is an ACCELERATION
+// in m/s^2 and `a` is the acceleration bound (k_theta * beta in the thesis). A pitch command
+// would be u / k_theta; that conversion belongs to the quadrotor code, not here.
 //
 // s(x, v) = (x - xf) + sign(v - vf) (v^2 - vf^2) / (2a) is zero exactly on the states that reach
 // the target on one arc of constant u = -a sign(v - vf); for the origin it is (3.19),

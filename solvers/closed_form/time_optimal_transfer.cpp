@@ -1,12 +1,12 @@
 // Input validation for the closed-form transfer: kept out of the hot path (the closed form is
 // noexcept and unchecked), with messages that name the quantity, its value and the limit.
-#include "solvers/closed_form/time_optimal_transfer.hpp"
+#include "mast/solvers/closed_form/time_optimal_transfer.hpp"
 
 #include <sstream>
 #include <stdexcept>
 #include <string>
 
-#include "solvers/closed_form/time_optimal_transfer_per_axis.hpp"
+#include "mast/solvers/closed_form/time_optimal_transfer_per_axis.hpp"
 
 namespace mast::solvers {
 

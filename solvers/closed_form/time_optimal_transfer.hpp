@@ -23,7 +23,7 @@
 #include <algorithm>
 #include <cmath>
 
-#include "solvers/closed_form/switching_curve.hpp"
+#include "mast/solvers/closed_form/switching_curve.hpp"
 
 namespace mast::solvers {
 

@@ -5,7 +5,7 @@
 // arrives, so the total time is the maximum over the axes.
 #include <Eigen/Core>
 
-#include "solvers/closed_form/time_optimal_transfer.hpp"
+#include "mast/solvers/closed_form/time_optimal_transfer.hpp"
 
 namespace mast::solvers {
 

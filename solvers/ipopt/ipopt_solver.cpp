@@ -1,4 +1,4 @@
-#include "solvers/ipopt/ipopt_solver.hpp"
+#include "mast/solvers/ipopt/ipopt_solver.hpp"
 
 #include <IpIpoptApplication.hpp>
 #include <IpSolveStatistics.hpp>

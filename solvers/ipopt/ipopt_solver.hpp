@@ -1,6 +1,6 @@
 #pragma once
 // Ipopt back-end (interior point, limited-memory Hessian). Ipopt headers stay in the .cpp.
-#include "solvers/nlp/solver.hpp"
+#include "mast/solvers/nlp/solver.hpp"
 
 namespace mast::nlp {
 

@@ -1,4 +1,4 @@
-#include "solvers/nlopt/nlopt_solver.hpp"
+#include "mast/solvers/nlopt/nlopt_solver.hpp"
 
 #include <nlopt.h>
 

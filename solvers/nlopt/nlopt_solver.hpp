@@ -8,7 +8,7 @@
 // user picks a method that handles the problem as posed.
 #include <string_view>
 
-#include "solvers/nlp/solver.hpp"
+#include "mast/solvers/nlp/solver.hpp"
 
 namespace mast::nlp {
 

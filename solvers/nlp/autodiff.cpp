@@ -1,4 +1,4 @@
-#include "solvers/nlp/autodiff.hpp"
+#include "mast/solvers/nlp/autodiff.hpp"
 
 namespace mast::nlp::detail {
 

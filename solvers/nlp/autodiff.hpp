@@ -13,7 +13,7 @@
 // A cost functor instead returns T: template <class T> T operator()(const std::vector<Vec<T>>&).
 // Write constants as double literals (2.0 * x), not T(2.0): a T built from a bare double has no
 // derivative vector, which Eigen's AutoDiffScalar cannot combine inside expressions.
-#include "solvers/nlp/blocks.hpp"
+#include "mast/solvers/nlp/blocks.hpp"
 
 // Eigen/Core must precede the unsupported module, which does not include it itself.
 #include <Eigen/Core>

@@ -1,4 +1,4 @@
-#include "solvers/nlp/blocks.hpp"
+#include "mast/solvers/nlp/blocks.hpp"
 
 #include <utility>
 

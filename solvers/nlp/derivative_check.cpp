@@ -1,4 +1,4 @@
-#include "solvers/nlp/derivative_check.hpp"
+#include "mast/solvers/nlp/derivative_check.hpp"
 
 #include <algorithm>
 #include <cmath>

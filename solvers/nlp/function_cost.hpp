@@ -9,7 +9,7 @@
 #include <string>
 #include <utility>
 
-#include "solvers/nlp/blocks.hpp"
+#include "mast/solvers/nlp/blocks.hpp"
 
 namespace mast::nlp {
 

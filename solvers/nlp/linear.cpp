@@ -1,4 +1,4 @@
-#include "solvers/nlp/linear.hpp"
+#include "mast/solvers/nlp/linear.hpp"
 
 #include <stdexcept>
 #include <utility>

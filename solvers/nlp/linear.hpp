@@ -4,7 +4,7 @@
 #include <string>
 #include <vector>
 
-#include "solvers/nlp/blocks.hpp"
+#include "mast/solvers/nlp/blocks.hpp"
 
 namespace mast::nlp {
 

@@ -1,9 +1,9 @@
 #include <array>
 #include <stdexcept>
 
-#include "solvers/ipopt/ipopt_solver.hpp"
-#include "solvers/nlopt/nlopt_solver.hpp"
-#include "solvers/nlp/solver.hpp"
+#include "mast/solvers/ipopt/ipopt_solver.hpp"
+#include "mast/solvers/nlopt/nlopt_solver.hpp"
+#include "mast/solvers/nlp/solver.hpp"
 
 namespace mast::nlp {
 

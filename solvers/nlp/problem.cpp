@@ -1,4 +1,4 @@
-#include "solvers/nlp/problem.hpp"
+#include "mast/solvers/nlp/problem.hpp"
 
 #include <algorithm>
 #include <cmath>

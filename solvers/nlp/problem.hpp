@@ -8,7 +8,7 @@
 #include <string_view>
 #include <vector>
 
-#include "solvers/nlp/blocks.hpp"
+#include "mast/solvers/nlp/blocks.hpp"
 
 namespace mast::nlp {
 

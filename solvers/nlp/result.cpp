@@ -1,4 +1,4 @@
-#include "solvers/nlp/result.hpp"
+#include "mast/solvers/nlp/result.hpp"
 
 namespace mast::nlp {
 

@@ -1,4 +1,4 @@
-#include "solvers/nlp/solver.hpp"
+#include "mast/solvers/nlp/solver.hpp"
 
 #include <chrono>
 #include <cmath>

@@ -7,8 +7,8 @@
 #include <string_view>
 #include <vector>
 
-#include "solvers/nlp/problem.hpp"
-#include "solvers/nlp/result.hpp"
+#include "mast/solvers/nlp/problem.hpp"
+#include "mast/solvers/nlp/result.hpp"
 
 namespace mast::nlp {
 

@@ -1,4 +1,4 @@
-#include "solvers/sdp/csdp_gemm.hpp"
+#include "mast/solvers/sdp/csdp_gemm.hpp"
 
 #include <dlfcn.h>
 

@@ -1,4 +1,4 @@
-#include "solvers/sdp/lmi_problem.hpp"
+#include "mast/solvers/sdp/lmi_problem.hpp"
 
 #include <algorithm>
 #include <cmath>

@@ -1,4 +1,4 @@
-#include "solvers/sdp/lmi_solve.hpp"
+#include "mast/solvers/sdp/lmi_solve.hpp"
 
 #include <Eigen/Eigenvalues>
 #include <algorithm>
@@ -9,7 +9,7 @@
 #include <stdexcept>
 #include <vector>
 
-#include "solvers/sdp/csdp_gemm.hpp"
+#include "mast/solvers/sdp/csdp_gemm.hpp"
 
 extern "C" {
 #include <csdp/declarations.h>

@@ -4,7 +4,7 @@
 #include <Eigen/Core>
 #include <string>
 
-#include "solvers/sdp/lmi_problem.hpp"
+#include "mast/solvers/sdp/lmi_problem.hpp"
 
 namespace mast::solvers {
 

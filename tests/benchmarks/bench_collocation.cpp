@@ -2,7 +2,7 @@
 // for Drake's double-integrator check (-1, 0) -> (0, 0), |u| <= 1.
 #include <benchmark/benchmark.h>
 
-#include "problems/time_optimal/double_integrator_collocation.hpp"
+#include "mast/problems/time_optimal/double_integrator_collocation.hpp"
 
 namespace {
 

@@ -17,10 +17,10 @@
 #include <random>
 #include <unsupported/Eigen/MatrixFunctions>
 
-#include "dynamics/graphs/random_graphs.hpp"
-#include "problems/dwell_time/consensus_family.hpp"
-#include "problems/dwell_time/dwell_time_certificate.hpp"
-#include "solvers/sdp/csdp_gemm.hpp"
+#include "mast/dynamics/graphs/random_graphs.hpp"
+#include "mast/problems/dwell_time/consensus_family.hpp"
+#include "mast/problems/dwell_time/dwell_time_certificate.hpp"
+#include "mast/solvers/sdp/csdp_gemm.hpp"
 
 extern "C" void dgemm_(const char* transa, const char* transb, const int* m, const int* n, const int* k,
                        const double* alpha, const double* a, const int* lda, const double* b, const int* ldb,

@@ -1,5 +1,5 @@
-// The TDMA protocol simulator and the CSMA/CA baseline on the shared radio channel (issue 6,
-// thesis 6.2), all agents in range, no loss.
+// The TDMA protocol simulator and the CSMA/CA baseline on the shared radio channel (thesis
+// 6.2), all agents in range, no loss.
 //
 // TdmaProtocolFrames/n: the full discrete-event TDMA simulator (dynamics/protocol/
 // tdma_protocol.hpp; record_timeline = false, as the experiments run it), one frame per
@@ -14,9 +14,9 @@
 //   mast_bench --benchmark_filter='Tdma|Csma' --benchmark_min_time=0.2
 #include <benchmark/benchmark.h>
 
-#include "dynamics/protocol/csma_ca.hpp"
-#include "dynamics/protocol/tdma_frames.hpp"
-#include "dynamics/protocol/tdma_protocol.hpp"
+#include "mast/dynamics/protocol/csma_ca.hpp"
+#include "mast/dynamics/protocol/tdma_frames.hpp"
+#include "mast/dynamics/protocol/tdma_protocol.hpp"
 
 namespace {
 

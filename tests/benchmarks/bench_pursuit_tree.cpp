@@ -14,7 +14,7 @@
 #include <random>
 #include <vector>
 
-#include "problems/consensus_tracking/sampled_tree_simulation.hpp"
+#include "mast/problems/consensus_tracking/sampled_tree_simulation.hpp"
 
 namespace {
 

@@ -12,8 +12,8 @@
 #include <random>
 #include <vector>
 
-#include "solvers/closed_form/switching_curve.hpp"
-#include "solvers/closed_form/time_optimal_transfer.hpp"
+#include "mast/solvers/closed_form/switching_curve.hpp"
+#include "mast/solvers/closed_form/time_optimal_transfer.hpp"
 
 namespace {
 

@@ -1,4 +1,4 @@
-// Lane-less traffic at scale (issue 7 item 7).
+// Lane-less traffic at scale.
 //
 // ConeGraphs/n, InfluenceGraphs/n: all cone graphs (Kd-tree + exact predicates) and Algorithm
 // 7.2.1 for n vehicles at the density of the scale case (three abreast, one row per 6 m: 2 m
@@ -6,7 +6,7 @@
 // is the all-pairs builder at the same n (only up to 10^3: it is O(n^2)); ConeGraphsKdTree is
 // the same search through a CGAL Kd-tree.
 //
-// LaneLessScaleCase: the issue's scale case, the same as scripts/bench/sumo_scale_case.py runs
+// LaneLessScaleCase: the scale case, the same as scripts/bench/sumo_scale_case.py runs
 // in SUMO: a straight one-way road 20 km x 12 m, 10,000 vehicles (70 % cars 4.5 m x 1.8 m, 30 %
 // motorcycles 2.0 m x 0.8 m), 60 s at 10 Hz, every graph rebuilt at every step. Counter
 // vehicle_updates_per_s = 10,000 x 600 / wall time of the run.
@@ -15,9 +15,9 @@
 
 #include <chrono>
 
-#include "dynamics/traffic/influence_graphs.hpp"
-#include "dynamics/traffic/lane_less_simulation.hpp"
-#include "dynamics/traffic/random_traffic.hpp"
+#include "mast/dynamics/traffic/influence_graphs.hpp"
+#include "mast/dynamics/traffic/lane_less_simulation.hpp"
+#include "mast/dynamics/traffic/random_traffic.hpp"
 
 namespace {
 

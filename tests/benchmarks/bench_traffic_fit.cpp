@@ -1,4 +1,4 @@
-// Identification of one thesis-sized case (issue 5): six vehicles (one replayed), 15 s at
+// Identification of one thesis-sized case: six vehicles (one replayed), 15 s at
 // 10 Hz, case S3's scene with the thesis's camera noise, five gains free. Ipopt on exact
 // derivatives (with the Gauss-Newton Hessian) against derivative-free BOBYQA on the same
 // problem, with and without fitted initial states; one simulation of the case is the baseline.
@@ -7,8 +7,8 @@
 
 #include <cmath>
 
-#include "fitting/traffic/fit_lane_less.hpp"
-#include "fitting/traffic/synthetic_traffic.hpp"
+#include "mast/fitting/traffic/fit_lane_less.hpp"
+#include "mast/fitting/traffic/synthetic_traffic.hpp"
 #include "tests/support/s3_scene.hpp"
 
 namespace {

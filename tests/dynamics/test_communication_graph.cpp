@@ -9,7 +9,7 @@
 #include <string>
 #include <vector>
 
-#include "dynamics/graphs/communication_graph.hpp"
+#include "mast/dynamics/graphs/communication_graph.hpp"
 #include "tests/support/property_cases.hpp"
 #include "tests/support/error_of.hpp"
 

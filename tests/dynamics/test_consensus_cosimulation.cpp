@@ -1,17 +1,17 @@
-// Consensus over a packet network (issue 6, item 7), pinned to independent results: the exact
+// Consensus over a packet network, pinned to independent results: the exact
 // sampled-data map Phi and the RK4 simulation of sampled_consensus.hpp, Theorem 4's consensus
-// point (errata 6), and a disconnected range graph.
+// point (errata 6, docs/errata.md), and a disconnected range graph.
 #include <gtest/gtest.h>
 
 #include <cmath>
 #include <functional>
 #include <string>
 
-#include "dynamics/consensus/consensus_network.hpp"
-#include "dynamics/consensus/sampled_consensus.hpp"
-#include "dynamics/graphs/communication_graph.hpp"
-#include "dynamics/protocol/consensus_cosimulation.hpp"
-#include "dynamics/protocol/ideal_exchange.hpp"
+#include "mast/dynamics/consensus/consensus_network.hpp"
+#include "mast/dynamics/consensus/sampled_consensus.hpp"
+#include "mast/dynamics/graphs/communication_graph.hpp"
+#include "mast/dynamics/protocol/consensus_cosimulation.hpp"
+#include "mast/dynamics/protocol/ideal_exchange.hpp"
 
 namespace md = mast::dynamics;
 namespace mp = mast::dynamics::protocol;

@@ -1,5 +1,6 @@
-// The consensus law (6.1)-(6.4): Lemma 3 with errata 5 and Theorem 4 with errata 6 on 1,000
-// random connected graphs, against Eigen's eigenvalue solver and the matrix exponential.
+// The consensus law (6.1)-(6.4): Lemma 3 with errata 5 and Theorem 4 with errata 6
+// (docs/errata.md) on 1,000 random connected graphs, against Eigen's eigenvalue solver and the
+// matrix exponential.
 #include <gtest/gtest.h>
 
 #include <Eigen/Eigenvalues>
@@ -7,8 +8,8 @@
 #include <random>
 #include <unsupported/Eigen/MatrixFunctions>
 
-#include "dynamics/consensus/consensus_network.hpp"
-#include "dynamics/graphs/random_graphs.hpp"
+#include "mast/dynamics/consensus/consensus_network.hpp"
+#include "mast/dynamics/graphs/random_graphs.hpp"
 #include "tests/support/property_cases.hpp"
 
 namespace md = mast::dynamics;

@@ -1,4 +1,4 @@
-// The CSMA/CA baseline (issue 6, item 5) on the shared radio channel: with one pair and no loss
+// The CSMA/CA baseline on the shared radio channel: with one pair and no loss
 // every packet arrives within the closed-form back-off + CCA + turnaround + airtime bounds;
 // independent loss p shows as reception efficiency 1 - p; hidden terminals collide where
 // carrier sense cannot help; and the worst outage grows with the number of contenders, with
@@ -12,7 +12,7 @@
 #include <stdexcept>
 #include <string>
 
-#include "dynamics/protocol/csma_ca.hpp"
+#include "mast/dynamics/protocol/csma_ca.hpp"
 
 namespace {
 

@@ -4,7 +4,7 @@
 #include <cmath>
 #include <limits>
 
-#include "dynamics/integrators/dormand_prince.hpp"
+#include "mast/dynamics/integrators/dormand_prince.hpp"
 
 namespace md = mast::dynamics;
 

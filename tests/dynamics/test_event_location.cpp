@@ -4,8 +4,8 @@
 #include <cmath>
 #include <numbers>
 
-#include "dynamics/double_integrator.hpp"
-#include "dynamics/integrators/dormand_prince.hpp"
+#include "mast/dynamics/double_integrator.hpp"
+#include "mast/dynamics/integrators/dormand_prince.hpp"
 
 namespace md = mast::dynamics;
 

@@ -1,5 +1,5 @@
 // Frames of thesis 3.1 and 4.2.4: WGS84, {E}, the equirectangular projection to {L} with
-// errata 4, and R_V^L of (3.1).
+// errata 4 (docs/errata.md), and R_V^L of (3.1).
 #include <gtest/gtest.h>
 
 #include <Eigen/Core>
@@ -14,9 +14,9 @@
 #include <string>
 #include <vector>
 
-#include "dynamics/frames/equirectangular.hpp"
-#include "dynamics/frames/geodetic.hpp"
-#include "dynamics/frames/vehicle_frame.hpp"
+#include "mast/dynamics/frames/equirectangular.hpp"
+#include "mast/dynamics/frames/geodetic.hpp"
+#include "mast/dynamics/frames/vehicle_frame.hpp"
 #include "tests/support/property_cases.hpp"
 #include "tests/support/error_of.hpp"
 

@@ -1,4 +1,4 @@
-// Algorithm 7.2.1 (issue 7 item 3): proper layering rooted at the pseudo-leader, layers equal
+// Algorithm 7.2.1: proper layering rooted at the pseudo-leader, layers equal
 // to longest paths computed independently, weights, the Laplacians' spectra (7.3.2, 7.3.3),
 // and the violated assumption reported as an error.
 #include <gtest/gtest.h>
@@ -9,8 +9,8 @@
 #include <functional>
 #include <random>
 
-#include "dynamics/traffic/influence_graphs.hpp"
-#include "dynamics/traffic/random_traffic.hpp"
+#include "mast/dynamics/traffic/influence_graphs.hpp"
+#include "mast/dynamics/traffic/random_traffic.hpp"
 #include "tests/support/error_of.hpp"
 #include "tests/support/property_cases.hpp"
 

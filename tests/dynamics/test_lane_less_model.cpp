@@ -1,5 +1,5 @@
-// Theorems 8-10 of the lane-less traffic model checked numerically on random scenarios (issue 7
-// item 5), the violated assumption as an error, switching records, and exact derivatives of
+// Theorems 8-10 of the lane-less traffic model checked numerically on random scenarios,
+// the violated assumption as an error, switching records, and exact derivatives of
 // the model (AutoDiffScalar) against finite differences.
 #include <gtest/gtest.h>
 
@@ -8,8 +8,8 @@
 #include <cmath>
 #include <random>
 
-#include "dynamics/traffic/lane_less_simulation.hpp"
-#include "dynamics/traffic/random_traffic.hpp"
+#include "mast/dynamics/traffic/lane_less_simulation.hpp"
+#include "mast/dynamics/traffic/random_traffic.hpp"
 #include "tests/support/error_of.hpp"
 #include "tests/support/property_cases.hpp"
 

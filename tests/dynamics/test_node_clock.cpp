@@ -5,7 +5,7 @@
 
 #include <cmath>
 
-#include "dynamics/protocol/node_clock.hpp"
+#include "mast/dynamics/protocol/node_clock.hpp"
 
 namespace {
 

@@ -5,7 +5,7 @@
 
 #include <cmath>
 
-#include "dynamics/quadrotor/quadrotor_simulation.hpp"
+#include "mast/dynamics/quadrotor/quadrotor_simulation.hpp"
 
 namespace md = mast::dynamics;
 

@@ -1,4 +1,4 @@
-// Consensus over range-switching graphs (issue 4 item 3) pinned to facts that do not use the
+// Consensus over range-switching graphs pinned to facts that do not use the
 // simulator: the matrix exponential of (6.2) while the graph is fixed, closed forms of free and
 // saturated flight, and the distance rule at the reported switching instants.
 #include <gtest/gtest.h>
@@ -7,8 +7,8 @@
 #include <random>
 #include <unsupported/Eigen/MatrixFunctions>
 
-#include "dynamics/consensus/consensus_network.hpp"
-#include "dynamics/consensus/range_switching_consensus.hpp"
+#include "mast/dynamics/consensus/consensus_network.hpp"
+#include "mast/dynamics/consensus/range_switching_consensus.hpp"
 #include "tests/support/error_of.hpp"
 #include "tests/support/property_cases.hpp"
 

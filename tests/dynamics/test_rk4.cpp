@@ -4,8 +4,8 @@
 #include <cmath>
 #include <unsupported/Eigen/AutoDiff>
 
-#include "dynamics/double_integrator.hpp"
-#include "dynamics/integrators/rk4.hpp"
+#include "mast/dynamics/double_integrator.hpp"
+#include "mast/dynamics/integrators/rk4.hpp"
 
 namespace md = mast::dynamics;
 

@@ -2,7 +2,7 @@
 
 #include <cmath>
 
-#include "dynamics/integrators/root_finding.hpp"
+#include "mast/dynamics/integrators/root_finding.hpp"
 
 namespace md = mast::dynamics;
 

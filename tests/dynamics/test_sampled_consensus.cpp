@@ -1,12 +1,12 @@
-// Sampled position exchange (issue 4, item 4): the per-mode map against the matrix exponential,
+// Sampled position exchange: the per-mode map against the matrix exponential,
 // and the critical exchange period against RK4 simulations on both sides of it.
 #include <gtest/gtest.h>
 
 #include <random>
 #include <unsupported/Eigen/MatrixFunctions>
 
-#include "dynamics/consensus/consensus_network.hpp"
-#include "dynamics/consensus/sampled_consensus.hpp"
+#include "mast/dynamics/consensus/consensus_network.hpp"
+#include "mast/dynamics/consensus/sampled_consensus.hpp"
 #include "tests/support/property_cases.hpp"
 
 namespace md = mast::dynamics;

@@ -1,4 +1,4 @@
-// The TDMA schedule (thesis 6.2.1; issue 6 acceptance 1): with synchronisation errors below the
+// The TDMA schedule (thesis 6.2.1): with synchronisation errors below the
 // guard time no two slots overlap in 10,000 frames; a drift change that re-synchronisation does
 // not see (resync off) produces collisions at the time the accumulated error exceeds the guard,
 // and the record says when and why.
@@ -7,7 +7,7 @@
 #include <cmath>
 #include <random>
 
-#include "dynamics/protocol/tdma_frames.hpp"
+#include "mast/dynamics/protocol/tdma_frames.hpp"
 
 namespace {
 

@@ -1,4 +1,4 @@
-// The TDMA protocol simulator (thesis 6.2; issue 6 acceptance 1, 2 and 4): setup as Table 6.1,
+// The TDMA protocol simulator (thesis 6.2): setup as Table 6.1,
 // no collision in 10,000 frames while synchronisation beats the guard, collisions with their
 // reasons when an unseen drift exceeds it, the link-break rule of Fig. 6.6, the 15 s
 // complete-loss rule and re-synchronisation on return, and the efficiencies (6.5)-(6.6) against
@@ -8,7 +8,7 @@
 #include <cmath>
 #include <random>
 
-#include "dynamics/protocol/tdma_protocol.hpp"
+#include "mast/dynamics/protocol/tdma_protocol.hpp"
 
 namespace {
 

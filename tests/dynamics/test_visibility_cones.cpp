@@ -1,4 +1,4 @@
-// Visibility cones (issue 7 item 2): the indexed builders (sorted, Kd-tree) against the all-pairs builder on
+// Visibility cones: the indexed builders (sorted, Kd-tree) against the all-pairs builder on
 // random scenarios, exact touching at a cone corner, and the validation of bad input.
 #include <gtest/gtest.h>
 
@@ -6,8 +6,8 @@
 #include <cmath>
 #include <random>
 
-#include "dynamics/traffic/random_traffic.hpp"
-#include "dynamics/traffic/visibility_cones.hpp"
+#include "mast/dynamics/traffic/random_traffic.hpp"
+#include "mast/dynamics/traffic/visibility_cones.hpp"
 #include "tests/support/error_of.hpp"
 #include "tests/support/property_cases.hpp"
 
@@ -50,7 +50,7 @@ TrafficScene scenario(std::mt19937_64& rng, int index) {
 }  // namespace
 
 TEST(VisibilityCones, IndexedGraphsEqualBruteForceOnRandomScenarios) {
-  // The issue asks for 1,000 scenarios; MAST_CONE_CASES may raise it.
+  // At least 1,000 scenarios; MAST_CONE_CASES may raise it.
   const int cases = std::max(1000, mast::testing::property_cases("MAST_CONE_CASES", 1000));
   std::mt19937_64 rng(7);
   std::uniform_real_distribution<double> unit(0, 1);

@@ -1,4 +1,4 @@
-// XBee API frames (thesis Fig. 6.4; issue 6 item 4): round trips, the checksum against a frame
+// XBee API frames (thesis Fig. 6.4): round trips, the checksum against a frame
 // computed by hand, every single-byte corruption rejected, random corruptions and random bytes
 // never crash the decoder or the stream (seeded fuzzing; MAST_FUZZ_CASES cases), and the stream
 // recovers frames from garbage.
@@ -7,7 +7,7 @@
 #include <cstdlib>
 #include <random>
 
-#include "dynamics/protocol/xbee_frame.hpp"
+#include "mast/dynamics/protocol/xbee_frame.hpp"
 #include "tests/support/property_cases.hpp"
 
 namespace {

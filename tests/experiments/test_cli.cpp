@@ -175,6 +175,14 @@ TEST(Cli, KilledRunLeavesNoPartialSummaryAndKeepsThePreviousOne) {
   for (const auto& e : fs::directory_iterator(out)) {
     EXPECT_EQ(e.path().filename().string().find(".summary.json.tmp"), std::string::npos);
   }
+  const fs::path stale = d / (".grid.partial-" + std::to_string(pid));
+  ASSERT_TRUE(fs::exists(stale));  // the killed run's staging folder, left behind
+  // A live process's staging folder must survive the next run; the dead one's must not.
+  const fs::path live = d / (".grid.partial-" + std::to_string(::getpid()) + ".previous");
+  fs::create_directories(live);
+  ASSERT_EQ(run_mast("run " + kGridConfig + " --no-plot --out " + out.string()).code, 0);
+  EXPECT_FALSE(fs::exists(stale)) << "the next run into the same place removes it";
+  EXPECT_TRUE(fs::exists(live)) << "a running process's folder is left alone";
   fs::remove_all(d);
 }
 
@@ -205,5 +213,115 @@ TEST(Cli, UnknownSolverAndMisspelledKeyAreBadInput) {
   EXPECT_EQ(r.code, 2);
   EXPECT_NE(r.out.find("did you mean it at"), std::string::npos) << r.out;
   EXPECT_NE(r.out.find("'plant.pitch_limt_deg'"), std::string::npos) << r.out;
+  fs::remove_all(d);
+}
+
+TEST(Cli, RunSetOverridesKeysAndKeepsTheConfigAsRun) {
+  const fs::path out = temp_dir("set") / "grid";
+  auto r = run_mast("run " + kGridConfig + " --out " + out.string() +
+                    " --no-plot --set grid.rings=1 --set plant.pitch_limit_deg=5.5");
+  ASSERT_EQ(r.code, 0) << r.out;
+  const auto summary = nlohmann::json::parse(slurp(out / "summary.json"));
+  const std::string inputs = summary["inputs"].dump();
+  EXPECT_NE(inputs.find("5.5"), std::string::npos) << inputs;
+  const std::string copy = slurp(out / "tuning_grid.toml");  // the config as run, overrides in it
+  EXPECT_NE(copy.find("rings = 1"), std::string::npos) << copy;
+  EXPECT_NE(copy.find("pitch_limit_deg = 5.5"), std::string::npos) << copy;
+  // A grid of one ring has 8 starts (A1..A8), against 16 for the shipped two rings.
+  const std::string grid = slurp(out / "grid.csv");
+  EXPECT_EQ(std::count(grid.begin(), grid.end(), '\n'), 9) << grid;
+
+  r = run_mast("run " + kGridConfig + " --out " + out.string() + "2 --no-plot --set grid.nowhere.x=1");
+  EXPECT_EQ(r.code, 2) << r.out;
+  EXPECT_NE(r.out.find("key 'grid.nowhere.x'"), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("tuning_grid.toml"), std::string::npos) << r.out;
+  r = run_mast("run " + kGridConfig + " --out " + out.string() + "2 --no-plot --set grid.rings");
+  EXPECT_EQ(r.code, 2) << r.out;
+  EXPECT_NE(r.out.find("expected KEY=VALUE"), std::string::npos) << r.out;
+  r = run_mast("run " + kGridConfig + " --out " + out.string() + "2 --no-plot --set grid.rings=9");
+  EXPECT_EQ(r.code, 2) << r.out;  // the kind's own range check, as for a value in the file
+  EXPECT_NE(r.out.find("rings"), std::string::npos) << r.out;
+  EXPECT_FALSE(fs::exists(out.string() + "2"));
+  fs::remove_all(out.parent_path());
+}
+
+TEST(Cli, ARunWhoseFiguresFailIsKeptWithTheFailureRecorded) {
+  // A cluster node without matplotlib: the plotting interpreter fails. The computed results
+  // must still be committed, with the failure in summary.json and a warning.
+  const fs::path out = temp_dir("broken_plot") / "grid";
+  const auto r = run_mast("run " + kGridConfig + " --out " + out.string() + " --set grid.rings=1", false);
+  ASSERT_EQ(r.code, 0) << r.out;  // the reference run, with figures
+  ASSERT_TRUE(fs::exists(out / "trajectories.png"));
+  const fs::path broken = out.parent_path() / "broken";
+  const auto b = run_mast("run " + kGridConfig + " --out " + broken.string() + " --set grid.rings=1",
+                          false, "MAST_PYTHON=/bin/false");
+  EXPECT_EQ(b.code, 0) << b.out;
+  EXPECT_NE(b.out.find("warning"), std::string::npos) << b.out;
+  EXPECT_NE(b.out.find("figures not drawn, results kept"), std::string::npos) << b.out;
+  ASSERT_TRUE(fs::exists(broken / "summary.json"));
+  const auto summary = nlohmann::json::parse(slurp(broken / "summary.json"));
+  EXPECT_NE(summary.value("figures_error", std::string()).find("plotting step failed"), std::string::npos);
+  EXPECT_TRUE(summary["files"]["figures"].empty());
+  EXPECT_EQ(slurp(broken / "grid.csv"), slurp(out / "grid.csv"));  // the numbers, kept
+  EXPECT_FALSE(fs::exists(broken / "trajectories.png"));
+  fs::remove_all(out.parent_path());
+}
+
+TEST(Cli, JsonOnEverySubcommandAndErrorsAsJsonWithTheirPosition) {
+  const fs::path d = temp_dir("json");
+  // A config error: one JSON object on stdout with the message, file, line and column.
+  std::string text = slurp(kGridConfig);
+  text.replace(text.find("rings = 2"), 9, "rings = 7");
+  std::ofstream(d / "bad.toml") << text;
+  auto r = run_mast("run " + (d / "bad.toml").string() + " --json --out " + (d / "x").string(), true);
+  EXPECT_EQ(r.code, 2) << r.out << r.err;
+  auto j = nlohmann::json::parse(r.out);
+  ASSERT_TRUE(j.contains("error")) << r.out;
+  EXPECT_EQ(j["error"]["exit_code"], 2);
+  EXPECT_EQ(j["error"]["file"], (d / "bad.toml").string());
+  EXPECT_EQ(j["error"]["line"], 11);
+  EXPECT_TRUE(j["error"]["column"].is_number());
+  EXPECT_NE(j["error"]["message"].get<std::string>().find("rings"), std::string::npos);
+  EXPECT_TRUE(r.err.empty()) << r.err;
+
+  // Flags: before or after the subcommand.
+  r = run_mast("--json mintime --from 0,0 --to 1,0 --umax 0", true);
+  EXPECT_EQ(r.code, 2);
+  EXPECT_NE(nlohmann::json::parse(r.out)["error"]["message"].get<std::string>().find("--umax 0"), std::string::npos);
+  r = run_mast("frobnicate --json", true);
+  EXPECT_EQ(r.code, 2);
+  EXPECT_TRUE(nlohmann::json::parse(r.out).contains("error")) << r.out;
+
+  // Successes.
+  r = run_mast("list --json", true);
+  ASSERT_EQ(r.code, 0);
+  j = nlohmann::json::parse(r.out);
+  EXPECT_GT(j["configs"].size(), 20u);
+  r = run_mast("validate " + kGridConfig + " --json", true);
+  ASSERT_EQ(r.code, 0);
+  EXPECT_EQ(nlohmann::json::parse(r.out)["kind"], "time_optimal_grid");
+  r = run_mast("run " + kGridConfig + " --no-plot --json --set grid.rings=1 --out " + (d / "ok").string(), true);
+  ASSERT_EQ(r.code, 0) << r.err;
+  j = nlohmann::json::parse(r.out);
+  EXPECT_TRUE(j["success"].get<bool>());
+  EXPECT_EQ(j["out"], (d / "ok").string());
+  r = run_mast("--version --json", true);
+  EXPECT_EQ(nlohmann::json::parse(r.out)["version"].get<std::string>().empty(), false);
+  fs::remove_all(d);
+}
+
+TEST(Cli, ExitCodesTellBadInputFromFailedRunsFromIoErrors) {
+  const fs::path d = temp_dir("exit_codes");
+  // 3: the results cannot be put in place (the output path is a file).
+  std::ofstream(d / "a_file") << "not a folder\n";
+  auto r = run_mast("run " + kGridConfig + " --no-plot --set grid.rings=1 --out " + (d / "a_file").string());
+  EXPECT_EQ(r.code, 3) << r.out;
+  EXPECT_NE(r.out.find("is not a folder"), std::string::npos) << r.out;
+  EXPECT_EQ(slurp(d / "a_file"), "not a folder\n");
+  // 2: bad input; 0: success, quietly with --quiet.
+  EXPECT_EQ(run_mast("validate " + (d / "missing.toml").string()).code, 2);
+  r = run_mast("run " + kGridConfig + " --no-plot --quiet --set grid.rings=1 --out " + (d / "q").string());
+  EXPECT_EQ(r.code, 0) << r.out;
+  EXPECT_TRUE(r.out.empty()) << r.out;
   fs::remove_all(d);
 }

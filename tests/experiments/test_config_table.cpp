@@ -2,7 +2,7 @@
 
 #include <functional>
 
-#include "experiments/config/config_table.hpp"
+#include "mast/experiments/config/config_table.hpp"
 
 using mast::experiments::ConfigTable;
 using mast::experiments::InputError;

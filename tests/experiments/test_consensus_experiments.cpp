@@ -2,6 +2,7 @@
 // `mast` binary as a user would: outputs exist and the key numbers are sane.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <filesystem>
 #include <fstream>
@@ -188,9 +189,9 @@ TEST_F(ConsensusRun, BadConfigsNameTheKey) {
 // ---------------------------------------------------------------------------------------------
 // The chapter 6.3 consensus configs (experiments/consensus/): Experiments 5, 2 and 3 of 6.3.2,
 // run through `mast run --no-plot`, with their facts checked against the library.
-#include "dynamics/consensus/consensus_network.hpp"
-#include "dynamics/consensus/sampled_consensus.hpp"
-#include "dynamics/graphs/communication_graph.hpp"
+#include "mast/dynamics/consensus/consensus_network.hpp"
+#include "mast/dynamics/consensus/sampled_consensus.hpp"
+#include "mast/dynamics/graphs/communication_graph.hpp"
 
 namespace {
 
@@ -280,7 +281,8 @@ TEST_F(Ch6Run, Experiment2PredictedPointIsTheSimulatedLimit) {
     }
     EXPECT_TRUE(c["consensus_time_s"].is_number()) << c["name"];
   }
-  // Centroid form: path weights (d_i + 1) / sum = (2, 3, 2) / 7 (errata 6); complete: the mean.
+  // Centroid form: path weights (d_i + 1) / sum = (2, 3, 2) / 7 (errata 6, docs/errata.md);
+  // complete: the mean.
   const auto& path = cases[0];
   EXPECT_NEAR(path["consensus_weights"][1].get<double>(), 3.0 / 7.0, 1e-12);
   EXPECT_NEAR(path["predicted_consensus_point_m"][0].get<double>(),
@@ -340,7 +342,9 @@ TEST_F(Ch6Run, Experiment3WithoutSpeedLimitEndsAtTheLastPrediction) {
 TEST_F(Ch6Run, BadConfigValuesNameFileLineAndKey) {
   auto r = validate_edited("exchange_rate_study", "damping_per_s = 1.0", "damping_per_s = -1.0");
   EXPECT_EQ(r.code, 2);
-  EXPECT_NE(r.out.find("bad.toml:24:"), std::string::npos) << r.out;
+  const std::string shipped = slurp(ch6_config("exchange_rate_study"));
+  const auto line = 1 + std::count(shipped.begin(), shipped.begin() + shipped.find("damping_per_s = 1.0"), '\n');
+  EXPECT_NE(r.out.find("bad.toml:" + std::to_string(line) + ":"), std::string::npos) << r.out;
   EXPECT_NE(r.out.find("network.damping_per_s"), std::string::npos) << r.out;
   r = validate_edited("exchange_rate_study", "[3.0, 1.0, 0.3,", "[1.0, 3.0, 0.3,");
   EXPECT_EQ(r.code, 2);

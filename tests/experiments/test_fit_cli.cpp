@@ -8,7 +8,7 @@
 #include <nlohmann/json.hpp>
 #include <unistd.h>
 
-#include "fitting/k_theta/simulated_flight_log.hpp"
+#include "mast/fitting/k_theta/simulated_flight_log.hpp"
 #include "tests/support/run_mast.hpp"
 
 namespace fs = std::filesystem;

@@ -1,4 +1,4 @@
-// The shipped protocol configs (experiments/protocol/, issue 6 item 8) through the `mast`
+// The shipped protocol configs (experiments/protocol/) through the `mast`
 // program: each runs, writes its tables and figures, and its numbers say what the thesis says
 // (Table 6.1's times, Fig. 6.6's kept slot, Fig. 6.7's slots, Tables 6.2-6.3's efficiencies,
 // the 15 s rule against drift); bad configs fail naming file, line and key.

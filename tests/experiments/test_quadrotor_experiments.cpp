@@ -1,4 +1,4 @@
-// The shipped quadrotor configs (issue 3) run through `mast run` and say what the docs claim.
+// The shipped quadrotor configs run through `mast run` and say what the docs claim.
 #include <gtest/gtest.h>
 
 #include <filesystem>

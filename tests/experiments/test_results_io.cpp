@@ -5,9 +5,9 @@
 #include <sstream>
 #include <unistd.h>
 
-#include "experiments/results/output_directory.hpp"
-#include "experiments/results/provenance.hpp"
-#include "experiments/results/sha256.hpp"
+#include "mast/experiments/results/output_directory.hpp"
+#include "mast/experiments/results/provenance.hpp"
+#include "mast/experiments/results/sha256.hpp"
 
 namespace fs = std::filesystem;
 using namespace mast::experiments;

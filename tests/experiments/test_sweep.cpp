@@ -1,4 +1,4 @@
-// Sweeps and the suite (issue 9): keys overridden in a base config, the points of grid, zip and
+// Sweeps and the suite: keys overridden in a base config, the points of grid, zip and
 // random sweeps, a 200-point sweep with identical tables from 1 thread, 2 threads and 2 MPI
 // ranks, a sweep killed midway and restarted (no point missing, none twice), failed points
 // recorded without stopping the others, and a suite report whose figure links resolve.
@@ -15,10 +15,10 @@
 #include <set>
 #include <thread>
 
-#include "experiments/config/config_error.hpp"
-#include "experiments/config/config_table.hpp"
-#include "experiments/sweep/sweep_spec.hpp"
-#include "experiments/sweep/toml_override.hpp"
+#include "mast/experiments/config/config_error.hpp"
+#include "mast/experiments/config/config_table.hpp"
+#include "mast/experiments/sweep/sweep_spec.hpp"
+#include "mast/experiments/sweep/toml_override.hpp"
 #include "tests/support/run_mast.hpp"
 #include "tests/support/text_file.hpp"
 

@@ -1,4 +1,4 @@
-// The shipped lane-less traffic configs (experiments/traffic/, issue 7 item 6) run through the
+// The shipped lane-less traffic configs (experiments/traffic/) run through the
 // `mast` program, and bad configs fail with the file, line, key, value and limit.
 #include <gtest/gtest.h>
 #include <unistd.h>

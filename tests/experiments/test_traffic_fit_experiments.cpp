@@ -1,4 +1,4 @@
-// The shipped identification configs (experiments/traffic_fit/, issue 5 item 6) through the
+// The shipped identification configs (experiments/traffic_fit/) through the
 // `mast` program: real data runs with reports and figures, `mast fit traffic --json`, bad data
 // failing with file, line and column and leaving nothing behind, and the identifiability study.
 #include <gtest/gtest.h>
@@ -9,9 +9,9 @@
 #include <fstream>
 #include <nlohmann/json.hpp>
 
-#include "experiments/config/config_table.hpp"
-#include "experiments/traffic_fit/traffic_fit_config.hpp"
-#include "solvers/nlp/derivative_check.hpp"
+#include "mast/experiments/config/config_table.hpp"
+#include "mast/experiments/traffic_fit/traffic_fit_config.hpp"
+#include "mast/solvers/nlp/derivative_check.hpp"
 #include "tests/support/run_mast.hpp"
 #include "tests/support/shipped_config_run.hpp"
 #include "tests/support/text_file.hpp"

@@ -1,4 +1,4 @@
-// Camera-to-road calibration (thesis 8.3.1-8.3.2; issue 5 item 2): least-squares polynomials,
+// Camera-to-road calibration (thesis 8.3.1-8.3.2): least-squares polynomials,
 // the divider interpolation on a synthetic road of known geometry, the effect of marker noise,
 // camera-shake propagation (linearised against Monte Carlo), and the input checks.
 #include <gtest/gtest.h>
@@ -12,8 +12,8 @@
 #include <string>
 #include <vector>
 
-#include "fitting/camera/camera_calibration.hpp"
-#include "fitting/camera/synthetic_road.hpp"
+#include "mast/fitting/camera/camera_calibration.hpp"
+#include "mast/fitting/camera/synthetic_road.hpp"
 
 namespace mf = mast::fitting;
 

@@ -3,7 +3,7 @@
 #include <cmath>
 #include <random>
 
-#include "fitting/data/csv_table.hpp"
+#include "mast/fitting/data/csv_table.hpp"
 
 using mast::fitting::CsvTable;
 

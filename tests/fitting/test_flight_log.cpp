@@ -9,8 +9,8 @@
 #include <stdexcept>
 #include <string>
 
-#include "fitting/data/csv_table.hpp"
-#include "fitting/data/flight_log.hpp"
+#include "mast/fitting/data/csv_table.hpp"
+#include "mast/fitting/data/flight_log.hpp"
 #include "tests/support/error_of.hpp"
 
 namespace mf = mast::fitting;
@@ -28,8 +28,8 @@ void expect_error(const std::string& text, std::initializer_list<std::string> pa
 
 const std::string kHeader = "t,x,y,pitch_cmd,roll_cmd\n";
 
-// A bang-bang pitch manoeuvre at the thesis's k_theta (errata 12: 0.1375 m/s^2 per degree),
-// sampled at 100 Hz, with awkward decimals so the round trip has something to lose.
+// A bang-bang pitch manoeuvre at the thesis's k_theta (errata 12 of docs/errata.md: 0.1375 m/s^2
+// per degree), sampled at 100 Hz, with awkward decimals so the round trip has something to lose.
 mf::FlightLog synthetic_log(int n) {
   const double k_theta = 0.1375 * 180 / 3.141592653589793;  // m/s^2 per rad
   const double beta = 7 * 3.141592653589793 / 180;          // 7 deg pitch limit, rad

@@ -1,4 +1,4 @@
-// IDM baseline calibration (issue 5 item 4): recovery of known parameters from noisy synthetic
+// IDM baseline calibration: recovery of known parameters from noisy synthetic
 // followers within 3 Gauss-Newton standard errors, the derivative-free BOBYQA optimum against
 // Ipopt's, fixed parameters, the constant-velocity baseline, and Treiber's real follower veh24
 // (relative gap error against the published 11-29 % range of calibrated IDMs).
@@ -13,8 +13,8 @@
 #include <stdexcept>
 #include <string>
 
-#include "fitting/traffic/idm_fit.hpp"
-#include "solvers/nlp/derivative_check.hpp"
+#include "mast/fitting/traffic/idm_fit.hpp"
+#include "mast/solvers/nlp/derivative_check.hpp"
 
 namespace mf = mast::fitting;
 namespace mp = mast::problems;

@@ -1,4 +1,4 @@
-// k_theta identification (issue 3, 4b): exact derivatives, exact recovery without noise, the
+// k_theta identification: exact derivatives, exact recovery without noise, the
 // coverage of the reported 2-sigma interval over seeded motion-capture logs of the
 // identification model and of the FULL quadrotor simulator flying the identification manoeuvre,
 // honest (wider) intervals from GPS-grade logs, and the model error of large-angle logs, pinned.
@@ -9,9 +9,9 @@
 #include <cmath>
 #include <cstdio>
 
-#include "fitting/k_theta/fit_k_theta.hpp"
-#include "fitting/k_theta/simulated_flight_log.hpp"
-#include "solvers/nlp/derivative_check.hpp"
+#include "mast/fitting/k_theta/fit_k_theta.hpp"
+#include "mast/fitting/k_theta/simulated_flight_log.hpp"
+#include "mast/solvers/nlp/derivative_check.hpp"
 #include "tests/support/property_cases.hpp"
 
 namespace mf = mast::fitting;
@@ -124,7 +124,7 @@ TEST(KThetaFit, MotionCaptureIntervalsCoverTheTruth) {
   EXPECT_GE(c.covered[1], (9 * runs) / 10);
 }
 
-// The acceptance criterion of issue 3 on the FULL simulator (rigid body, mixer, rotor limits,
+// k_theta identified on the FULL simulator (rigid body, mixer, rotor limits,
 // attitude PD at 1 kHz, altitude hold, heading hold; dynamics/quadrotor/) flying the
 // identification manoeuvre, seen by motion capture (200 Hz, 1 mm): per axis, the estimate is
 // within 2 % of the simulator's true effective gain g (the linearisation about hover,

@@ -5,8 +5,8 @@
 
 #include <cmath>
 
-#include "dynamics/traffic/lane_less_simulation.hpp"
-#include "fitting/traffic/fit_lane_less.hpp"
+#include "mast/dynamics/traffic/lane_less_simulation.hpp"
+#include "mast/fitting/traffic/fit_lane_less.hpp"
 
 namespace {
 

@@ -1,4 +1,4 @@
-// Trajectory-data layer for traffic identification (issue 5 item 1): the CSV schema with its
+// Trajectory-data layer for traffic identification: the CSV schema with its
 // file:line:column messages, velocity estimation and resampling, and the two readers of real
 // data (Treiber's .FCdata, the Songdo drone CSV) on copies of the real files.
 #include <gtest/gtest.h>
@@ -7,10 +7,10 @@
 #include <filesystem>
 #include <string>
 
-#include "fitting/data/csv_table.hpp"
-#include "fitting/traffic_data/fcdata_reader.hpp"
-#include "fitting/traffic_data/songdo_reader.hpp"
-#include "fitting/traffic_data/trajectory_set.hpp"
+#include "mast/fitting/data/csv_table.hpp"
+#include "mast/fitting/traffic_data/fcdata_reader.hpp"
+#include "mast/fitting/traffic_data/songdo_reader.hpp"
+#include "mast/fitting/traffic_data/trajectory_set.hpp"
 #include "tests/support/error_of.hpp"
 
 namespace mf = mast::fitting;

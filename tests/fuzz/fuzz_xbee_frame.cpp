@@ -1,4 +1,4 @@
-// libFuzzer harness for the XBee frame decoder (issue 6 acceptance): any input must decode or be
+// libFuzzer harness for the XBee frame decoder: any input must decode or be
 // rejected without a crash or a sanitizer report; an accepted frame must re-encode to the same
 // bytes; the receiver's stream must consume any byte sequence. Built and run by scripts/fuzz.sh.
 #include <cstdint>
@@ -6,7 +6,7 @@
 #include <span>
 #include <vector>
 
-#include "dynamics/protocol/xbee_frame.hpp"
+#include "mast/dynamics/protocol/xbee_frame.hpp"
 
 namespace mp = mast::dynamics::protocol;
 

@@ -5,8 +5,8 @@
 
 #include <random>
 
-#include "problems/time_optimal/double_integrator_collocation.hpp"
-#include "solvers/closed_form/time_optimal_transfer.hpp"
+#include "mast/problems/time_optimal/double_integrator_collocation.hpp"
+#include "mast/solvers/closed_form/time_optimal_transfer.hpp"
 #include "tests/support/property_cases.hpp"
 
 using namespace mast;

@@ -1,4 +1,4 @@
-// The consensus switching family (issue 4): orthonormal disagreement coordinates reproduce the
+// The consensus switching family: orthonormal disagreement coordinates reproduce the
 // eigenvalues of (6.4), the 2x2 block split of Laplacian modes is exact, and the Morse bound
 // computed on the blocks equals the one computed on the full matrix.
 #include <gtest/gtest.h>
@@ -7,9 +7,9 @@
 #include <algorithm>
 #include <random>
 
-#include "dynamics/graphs/random_graphs.hpp"
-#include "problems/dwell_time/consensus_family.hpp"
-#include "problems/dwell_time/morse_bound.hpp"
+#include "mast/dynamics/graphs/random_graphs.hpp"
+#include "mast/problems/dwell_time/consensus_family.hpp"
+#include "mast/problems/dwell_time/morse_bound.hpp"
 #include "tests/support/error_of.hpp"
 #include "tests/support/property_cases.hpp"
 

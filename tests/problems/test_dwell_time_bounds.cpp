@@ -1,4 +1,4 @@
-// Dwell-time bounds (issue 4, first part): the Morse bound's (alpha, chi) hold and are tight, the
+// Dwell-time bounds: the Morse bound's (alpha, chi) hold and are tight, the
 // lower bound from unstable periodic switching never exceeds it, and non-Hurwitz modes are named.
 #include <gtest/gtest.h>
 
@@ -6,8 +6,8 @@
 #include <random>
 #include <unsupported/Eigen/MatrixFunctions>
 
-#include "problems/dwell_time/morse_bound.hpp"
-#include "problems/dwell_time/switching_lower_bound.hpp"
+#include "mast/problems/dwell_time/morse_bound.hpp"
+#include "mast/problems/dwell_time/switching_lower_bound.hpp"
 #include "tests/support/property_cases.hpp"
 
 namespace mp = mast::problems;

@@ -1,4 +1,4 @@
-// The full dwell-time certificate (issue 4): on random families the lower bound never exceeds any
+// The full dwell-time certificate: on random families the lower bound never exceeds any
 // upper bound, random switching signals whose intervals all respect the LMI bound decay (the
 // Geromel-Colaneri Lyapunov function, recomputed here, never grows), and the witness is unstable.
 #include <gtest/gtest.h>
@@ -8,9 +8,9 @@
 #include <random>
 #include <string>
 
-#include "dynamics/graphs/random_graphs.hpp"
-#include "problems/dwell_time/consensus_family.hpp"
-#include "problems/dwell_time/dwell_time_certificate.hpp"
+#include "mast/dynamics/graphs/random_graphs.hpp"
+#include "mast/problems/dwell_time/consensus_family.hpp"
+#include "mast/problems/dwell_time/dwell_time_certificate.hpp"
 #include "tests/support/property_cases.hpp"
 #include "tests/support/switching_signal.hpp"
 
@@ -88,7 +88,7 @@ TEST(DwellTimeCertificate, CommonLyapunovFamilyIsStableUnderArbitrarySwitching) 
   EXPECT_EQ(cert.status, "stable under arbitrary switching");
 }
 
-// Issue 4's large case: 50 agents (dimension 98). The per-mode bounds use the 2x2 blocks; the
+// The large case: 50 agents (dimension 98). The per-mode bounds use the 2x2 blocks; the
 // LMIs run over the second-order basis, and the certificate is checked on the full 98x98
 // matrices. About 35 s in a Release build, so the sanitizer leg sets MAST_DWELL_FIFTY_LMI=0 and
 // checks the per-mode bounds only.

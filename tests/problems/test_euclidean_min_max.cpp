@@ -15,9 +15,9 @@
 #include <iostream>
 #include <random>
 
-#include "problems/consensus_tracking/euclidean_min_max.hpp"
-#include "solvers/closed_form/time_optimal_transfer.hpp"
-#include "solvers/nlp/derivative_check.hpp"
+#include "mast/problems/consensus_tracking/euclidean_min_max.hpp"
+#include "mast/solvers/closed_form/time_optimal_transfer.hpp"
+#include "mast/solvers/nlp/derivative_check.hpp"
 #include "tests/support/property_cases.hpp"
 #include "tests/support/error_of.hpp"
 

@@ -14,9 +14,9 @@
 #include <iostream>
 #include <random>
 
-#include "problems/consensus_tracking/follower_min_time.hpp"
-#include "solvers/closed_form/min_max_pursuit.hpp"
-#include "solvers/closed_form/time_optimal_transfer.hpp"
+#include "mast/problems/consensus_tracking/follower_min_time.hpp"
+#include "mast/solvers/closed_form/min_max_pursuit.hpp"
+#include "mast/solvers/closed_form/time_optimal_transfer.hpp"
 #include "tests/support/property_cases.hpp"
 #include "tests/support/error_of.hpp"
 

@@ -1,4 +1,4 @@
-// Geromel-Colaneri dwell time and the common quadratic Lyapunov function (issue 4, (c) and (d)):
+// Geromel-Colaneri dwell time and the common quadratic Lyapunov function:
 // certificates are re-checked here with Eigen, the bound never undercuts an unstable periodic
 // switching sequence, and bad modes are named.
 #include <gtest/gtest.h>
@@ -9,9 +9,9 @@
 #include <random>
 #include <unsupported/Eigen/MatrixFunctions>
 
-#include "problems/dwell_time/geromel_colaneri.hpp"
-#include "problems/dwell_time/morse_bound.hpp"
-#include "problems/dwell_time/switching_lower_bound.hpp"
+#include "mast/problems/dwell_time/geromel_colaneri.hpp"
+#include "mast/problems/dwell_time/morse_bound.hpp"
+#include "mast/problems/dwell_time/switching_lower_bound.hpp"
 #include "tests/support/error_of.hpp"
 #include "tests/support/property_cases.hpp"
 

@@ -1,4 +1,4 @@
-// IDM calibration problem (issue 5 item 4): the model's closed forms (free-road acceleration,
+// IDM calibration problem: the model's closed forms (free-road acceleration,
 // desired gap, equilibrium gap), the replayed-leader simulation (settling to the equilibrium gap,
 // sub-stepping, the speed floor and the collision guard), exact NLP derivatives, and input
 // validation naming the case, the row and the quantity.
@@ -9,8 +9,8 @@
 #include <stdexcept>
 #include <string>
 
-#include "problems/traffic/idm_calibration.hpp"
-#include "solvers/nlp/derivative_check.hpp"
+#include "mast/problems/traffic/idm_calibration.hpp"
+#include "mast/solvers/nlp/derivative_check.hpp"
 
 namespace mp = mast::problems;
 

@@ -7,9 +7,9 @@
 #include <cmath>
 #include <cstdio>
 
-#include "fitting/k_theta/fit_k_theta.hpp"
-#include "fitting/k_theta/simulated_flight_log.hpp"
-#include "problems/quadrotor/k_theta_tuning.hpp"
+#include "mast/fitting/k_theta/fit_k_theta.hpp"
+#include "mast/fitting/k_theta/simulated_flight_log.hpp"
+#include "mast/problems/quadrotor/k_theta_tuning.hpp"
 
 namespace mp = mast::problems;
 namespace mf = mast::fitting;

@@ -5,12 +5,12 @@
 #include <cmath>
 #include <utility>
 
-#include "dynamics/traffic/lane_less_simulation.hpp"
-#include "dynamics/traffic/random_traffic.hpp"
-#include "fitting/traffic/fit_lane_less.hpp"
-#include "fitting/traffic/synthetic_traffic.hpp"
-#include "problems/traffic/lane_less_identification.hpp"
-#include "solvers/nlp/derivative_check.hpp"
+#include "mast/dynamics/traffic/lane_less_simulation.hpp"
+#include "mast/dynamics/traffic/random_traffic.hpp"
+#include "mast/fitting/traffic/fit_lane_less.hpp"
+#include "mast/fitting/traffic/synthetic_traffic.hpp"
+#include "mast/problems/traffic/lane_less_identification.hpp"
+#include "mast/solvers/nlp/derivative_check.hpp"
 #include "tests/support/s3_scene.hpp"
 
 namespace {

@@ -1,4 +1,4 @@
-// Lyapunov bases for the LMIs of large consensus families (issue 4, problems/dwell_time/
+// Lyapunov bases for the LMIs of large consensus families (problems/dwell_time/
 // lyapunov_basis.hpp): the basis is symmetric and holds the energy Lyapunov function of its mode
 // (derived here by hand), an LMI over the basis is a restriction of the full LMI so its dwell time
 // is never below the full one, its certificate holds on the full matrices, and switching signals
@@ -8,11 +8,11 @@
 #include <Eigen/Dense>
 #include <random>
 
-#include "dynamics/graphs/random_graphs.hpp"
-#include "problems/dwell_time/consensus_family.hpp"
-#include "problems/dwell_time/dwell_time_certificate.hpp"
-#include "problems/dwell_time/geromel_colaneri.hpp"
-#include "problems/dwell_time/lyapunov_basis.hpp"
+#include "mast/dynamics/graphs/random_graphs.hpp"
+#include "mast/problems/dwell_time/consensus_family.hpp"
+#include "mast/problems/dwell_time/dwell_time_certificate.hpp"
+#include "mast/problems/dwell_time/geromel_colaneri.hpp"
+#include "mast/problems/dwell_time/lyapunov_basis.hpp"
 #include "tests/support/property_cases.hpp"
 #include "tests/support/switching_signal.hpp"
 

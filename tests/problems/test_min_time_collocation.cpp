@@ -4,9 +4,9 @@
 
 #include <random>
 
-#include "dynamics/double_integrator.hpp"
-#include "problems/time_optimal/double_integrator_collocation.hpp"
-#include "solvers/nlp/derivative_check.hpp"
+#include "mast/dynamics/double_integrator.hpp"
+#include "mast/problems/time_optimal/double_integrator_collocation.hpp"
+#include "mast/solvers/nlp/derivative_check.hpp"
 
 using namespace mast;
 using problems::CollocationGrid;

@@ -9,9 +9,9 @@
 #include <stdexcept>
 #include <string>
 
-#include "problems/consensus_tracking/exact_tree_simulation.hpp"
-#include "problems/consensus_tracking/pursuit_tree.hpp"
-#include "solvers/closed_form/min_max_pursuit.hpp"
+#include "mast/problems/consensus_tracking/exact_tree_simulation.hpp"
+#include "mast/problems/consensus_tracking/pursuit_tree.hpp"
+#include "mast/solvers/closed_form/min_max_pursuit.hpp"
 #include "tests/support/error_of.hpp"
 #include "tests/support/property_cases.hpp"
 

@@ -6,8 +6,8 @@
 
 #include <cmath>
 
-#include "problems/quadrotor/time_optimal_outer_loop.hpp"
-#include "solvers/closed_form/time_optimal_transfer.hpp"
+#include "mast/problems/quadrotor/time_optimal_outer_loop.hpp"
+#include "mast/solvers/closed_form/time_optimal_transfer.hpp"
 
 namespace md = mast::dynamics;
 namespace mp = mast::problems;

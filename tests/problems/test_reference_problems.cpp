@@ -9,9 +9,9 @@
 #include <string>
 #include <vector>
 
-#include "problems/reference/reference_problem.hpp"
-#include "solvers/nlp/derivative_check.hpp"
-#include "solvers/nlp/solver.hpp"
+#include "mast/problems/reference/reference_problem.hpp"
+#include "mast/solvers/nlp/derivative_check.hpp"
+#include "mast/solvers/nlp/solver.hpp"
 
 namespace {
 

@@ -10,9 +10,9 @@
 #include <string>
 #include <vector>
 
-#include "problems/consensus_tracking/sampled_tree_simulation.hpp"
-#include "solvers/closed_form/min_max_pursuit.hpp"
-#include "solvers/closed_form/time_optimal_transfer.hpp"
+#include "mast/problems/consensus_tracking/sampled_tree_simulation.hpp"
+#include "mast/solvers/closed_form/min_max_pursuit.hpp"
+#include "mast/solvers/closed_form/time_optimal_transfer.hpp"
 
 namespace mp = mast::problems;
 namespace ms = mast::solvers;
@@ -20,7 +20,7 @@ using mast::dynamics::PiecewiseConstantInput;
 
 namespace {
 
-constexpr double kFollowerBound = 0.9625;  // 7 degrees at 0.1375 m/s^2 per degree (errata 12)
+constexpr double kFollowerBound = 0.9625;  // 7 degrees at 0.1375 m/s^2 per degree (errata 12, docs/errata.md)
 
 mp::SampledTreeSetup pair(double beta0, double z0, double zdot0, PiecewiseConstantInput u0) {
   mp::SampledTreeSetup s;

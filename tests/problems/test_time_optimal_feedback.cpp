@@ -5,9 +5,9 @@
 #include <random>
 #include <string>
 
-#include "problems/time_optimal/feedback_simulation.hpp"
-#include "problems/time_optimal/sampled_feedback_simulation.hpp"
-#include "solvers/closed_form/time_optimal_transfer.hpp"
+#include "mast/problems/time_optimal/feedback_simulation.hpp"
+#include "mast/problems/time_optimal/sampled_feedback_simulation.hpp"
+#include "mast/solvers/closed_form/time_optimal_transfer.hpp"
 #include "tests/support/property_cases.hpp"
 
 namespace mp = mast::problems;

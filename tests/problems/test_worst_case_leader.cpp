@@ -1,6 +1,6 @@
 // The worst-case leader found by NLP (global DIRECT + BOBYQA polish over piecewise-constant
 // leader inputs, the closed-loop law simulated exactly) against the closed-form worst case:
-// half of the min-max check of issue 8 (the other half, the follower's open-loop minimum time
+// half of the min-max check (the other half, the follower's open-loop minimum time
 // against the worst-case input, is in test_follower_min_time.cpp).
 #include <gtest/gtest.h>
 
@@ -8,8 +8,8 @@
 #include <cmath>
 #include <random>
 
-#include "problems/consensus_tracking/exact_tree_simulation.hpp"
-#include "problems/consensus_tracking/worst_case_leader.hpp"
+#include "mast/problems/consensus_tracking/exact_tree_simulation.hpp"
+#include "mast/problems/consensus_tracking/worst_case_leader.hpp"
 #include "tests/support/property_cases.hpp"
 
 namespace mp = mast::problems;

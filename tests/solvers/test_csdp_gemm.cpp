@@ -4,13 +4,15 @@
 // CSDP solve really goes through the scope.
 #include <gtest/gtest.h>
 
+#include <dlfcn.h>
+
 #include <Eigen/Dense>
 #include <cmath>
 #include <limits>
 #include <random>
 
-#include "solvers/sdp/csdp_gemm.hpp"
-#include "solvers/sdp/lmi_solve.hpp"
+#include "mast/solvers/sdp/csdp_gemm.hpp"
+#include "mast/solvers/sdp/lmi_solve.hpp"
 
 extern "C" void dgemm_(const char* transa, const char* transb, const int* m, const int* n, const int* k,
                        const double* alpha, const double* a, const int* lda, const double* b, const int* ldb,
@@ -92,4 +94,36 @@ TEST(CsdpGemm, CsdpSolvesUseItAndNothingElseDoes) {
   const Eigen::MatrixXd product = call_dgemm('N', 'N', ident, ident, Eigen::MatrixXd::Zero(4, 4), 1.0, 0.0, 0);
   EXPECT_EQ(ms::FastGemmScope::eigen_calls(), after);
   EXPECT_LT((product - ident).norm(), 1e-15);
+}
+
+TEST(CsdpGemm, OutsideASolveThisProgramGetsTheSystemBlasBitForBit) {
+  // The BLAS that a program linking mast would use without it: the dgemm_ of the libblas that
+  // is loaded. mast's own dgemm_ must pass every call outside an LMI solve on to it unchanged,
+  // so the products agree bit for bit (Eigen's blocked product rounds differently).
+  void* blas = dlopen("libblas.so.3", RTLD_NOW | RTLD_NOLOAD);
+  ASSERT_NE(blas, nullptr) << "libblas.so.3 is not loaded: " << dlerror();
+  using Dgemm = void (*)(const char*, const char*, const int*, const int*, const int*, const double*, const double*,
+                         const int*, const double*, const int*, const double*, double*, const int*);
+  const auto system = reinterpret_cast<Dgemm>(dlsym(blas, "dgemm_"));
+  ASSERT_NE(system, nullptr);
+  ASSERT_NE(reinterpret_cast<void*>(system), reinterpret_cast<void*>(&dgemm_)) << "mast defines no dgemm_?";
+  std::mt19937_64 rng(517);
+  std::uniform_real_distribution<double> u(-1, 1);
+  const int n = 97;
+  Eigen::MatrixXd a(n, n), b(n, n);
+  for (Eigen::Index i = 0; i < a.size(); ++i) a.data()[i] = u(rng), b.data()[i] = u(rng);
+  Eigen::MatrixXd via_mast = Eigen::MatrixXd::Zero(n, n), via_system = via_mast, via_eigen = via_mast;
+  const char nt = 'N';
+  const double one = 1, zero = 0;
+  const auto before = ms::FastGemmScope::eigen_calls();
+  dgemm_(&nt, &nt, &n, &n, &n, &one, a.data(), &n, b.data(), &n, &zero, via_mast.data(), &n);
+  EXPECT_EQ(ms::FastGemmScope::eigen_calls(), before);
+  system(&nt, &nt, &n, &n, &n, &one, a.data(), &n, b.data(), &n, &zero, via_system.data(), &n);
+  EXPECT_TRUE((via_mast.array() == via_system.array()).all()) << "outside a solve mast changed the product";
+  {
+    const ms::FastGemmScope scope;
+    dgemm_(&nt, &nt, &n, &n, &n, &one, a.data(), &n, b.data(), &n, &zero, via_eigen.data(), &n);
+  }
+  EXPECT_LT((via_eigen - via_system).norm(), 1e-12 * via_system.norm());
+  dlclose(blas);
 }

@@ -2,8 +2,8 @@
 // declared sparsity leaves out, and names the block, row and column of each.
 #include <gtest/gtest.h>
 
-#include "solvers/nlp/autodiff.hpp"
-#include "solvers/nlp/derivative_check.hpp"
+#include "mast/solvers/nlp/autodiff.hpp"
+#include "mast/solvers/nlp/derivative_check.hpp"
 
 namespace {
 

@@ -10,7 +10,7 @@
 #include <random>
 #include <unistd.h>
 
-#include "solvers/sdp/lmi_solve.hpp"
+#include "mast/solvers/sdp/lmi_solve.hpp"
 #include "tests/support/error_of.hpp"
 #include "tests/support/property_cases.hpp"
 

@@ -10,7 +10,7 @@
 #include <stdexcept>
 #include <string>
 
-#include "solvers/closed_form/min_max_pursuit.hpp"
+#include "mast/solvers/closed_form/min_max_pursuit.hpp"
 #include "tests/support/property_cases.hpp"
 
 namespace ms = mast::solvers;
@@ -124,7 +124,8 @@ TEST(MinMaxPursuit, SwitchingFunctionHandCases) {
   EXPECT_DOUBLE_EQ(ms::pursuit_switching_function(l, 0, 2), 1);    // 2*2 / 4
   EXPECT_DOUBLE_EQ(ms::pursuit_switching_function(l, 0, -2), -1);
   EXPECT_DOUBLE_EQ(ms::pursuit_switching_function(l, 1, -2), 0);    // on the curve
-  // Errata 1: zdot*|zdot|, not zdot*|z| (which would give 0.5 - 2*0.5/4 = 0.25).
+  // Errata 1 (docs/errata.md): zdot*|zdot|, not zdot*|z| (which would give
+  // 0.5 - 2*0.5/4 = 0.25).
   EXPECT_DOUBLE_EQ(ms::pursuit_switching_function(l, 0.5, -2), -0.5);
   EXPECT_DOUBLE_EQ(ms::pursuit_switching_function(l, 0, 0), 0);
 }

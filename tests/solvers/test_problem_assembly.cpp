@@ -2,9 +2,9 @@
 // touches blocks in a different order than they were added sees the right values.
 #include <gtest/gtest.h>
 
-#include "solvers/nlp/autodiff.hpp"
-#include "solvers/nlp/linear.hpp"
-#include "solvers/nlp/problem.hpp"
+#include "mast/solvers/nlp/autodiff.hpp"
+#include "mast/solvers/nlp/linear.hpp"
+#include "mast/solvers/nlp/problem.hpp"
 
 namespace {
 

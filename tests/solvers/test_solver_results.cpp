@@ -6,10 +6,10 @@
 #include <stdexcept>
 #include <string>
 
-#include "problems/reference/reference_problem.hpp"
-#include "solvers/nlp/autodiff.hpp"
-#include "solvers/nlp/linear.hpp"
-#include "solvers/nlp/solver.hpp"
+#include "mast/problems/reference/reference_problem.hpp"
+#include "mast/solvers/nlp/autodiff.hpp"
+#include "mast/solvers/nlp/linear.hpp"
+#include "mast/solvers/nlp/solver.hpp"
 
 namespace {
 

@@ -4,9 +4,9 @@
 #include <random>
 #include <string>
 
-#include "solvers/closed_form/switching_curve.hpp"
-#include "solvers/closed_form/time_optimal_transfer.hpp"
-#include "solvers/closed_form/time_optimal_transfer_per_axis.hpp"
+#include "mast/solvers/closed_form/switching_curve.hpp"
+#include "mast/solvers/closed_form/time_optimal_transfer.hpp"
+#include "mast/solvers/closed_form/time_optimal_transfer_per_axis.hpp"
 #include "tests/support/property_cases.hpp"
 
 namespace ms = mast::solvers;

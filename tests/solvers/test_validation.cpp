@@ -4,9 +4,9 @@
 
 #include <string>
 
-#include "solvers/nlp/autodiff.hpp"
-#include "solvers/nlp/linear.hpp"
-#include "solvers/nlp/solver.hpp"
+#include "mast/solvers/nlp/autodiff.hpp"
+#include "mast/solvers/nlp/linear.hpp"
+#include "mast/solvers/nlp/solver.hpp"
 
 namespace {
 

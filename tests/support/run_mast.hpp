@@ -20,11 +20,12 @@ struct MastRun {
   std::string err;  // stderr when separate_stderr
 };
 
-inline MastRun run_mast(const std::string& args, bool separate_stderr = false) {
+/// `env`: assignments put before the program, e.g. "MAST_PYTHON=/bin/false".
+inline MastRun run_mast(const std::string& args, bool separate_stderr = false, const std::string& env = "") {
   namespace fs = std::filesystem;
   const fs::path err_file =
       fs::temp_directory_path() / ("mast_test_stderr_" + std::to_string(::getpid()));
-  const std::string cmd = std::string(MAST_BINARY) + " " + args +
+  const std::string cmd = (env.empty() ? std::string() : "env " + env + " ") + std::string(MAST_BINARY) + " " + args +
                           (separate_stderr ? " 2>" + err_file.string() : std::string(" 2>&1"));
   MastRun r;
   FILE* pipe = ::popen(cmd.c_str(), "r");

@@ -5,7 +5,7 @@
 // experiments/traffic_fit/identifiability.toml.
 #include <cmath>
 
-#include "dynamics/traffic/lane_less_simulation.hpp"
+#include "mast/dynamics/traffic/lane_less_simulation.hpp"
 
 namespace mast::testing {
 

@@ -1,0 +1,132 @@
+// Identification from data: k_theta from a flight log (thesis 3.3.3) and the trajectory readers
+// of the traffic schema (thesis 8.3-8.4; docs/trajectory_schema.md).
+#include <pybind11/numpy.h>
+#include <pybind11/pybind11.h>
+#include <pybind11/stl.h>
+#include <pybind11/stl/filesystem.h>
+
+#include "mast/fitting/k_theta/fit_k_theta.hpp"
+#include "mast/fitting/traffic_data/fcdata_reader.hpp"
+#include "mast/fitting/traffic_data/songdo_reader.hpp"
+#include "mast/fitting/traffic_data/trajectory_set.hpp"
+#include "python_convert.hpp"
+
+namespace py = pybind11;
+
+namespace mast::python {
+namespace {
+
+std::vector<double> as_vector(const py::handle& obj, const std::string& what) {
+  const auto a = py::array_t<double, py::array::c_style | py::array::forcecast>::ensure(obj);
+  if (!a || a.ndim() != 1) throw py::value_error(what + ": must be a one-dimensional float array");
+  return {a.data(), a.data() + a.size()};
+}
+
+py::dict k_theta(const py::handle& t, const py::handle& position, const py::handle& command,
+                 const std::string& solver) {
+  problems::KThetaAxisData data;
+  data.t = as_vector(t, "t_s");
+  data.position = as_vector(position, "position_m");
+  data.command = as_vector(command, "command_rad");
+  fitting::KThetaEstimate e;
+  {
+    py::gil_scoped_release release;
+    e = fitting::fit_k_theta(data, solver);
+  }
+  py::dict out = result_dict(e.solve);
+  out["k_theta_mps2_per_rad"] = e.k_theta;
+  out["k_theta_stderr_mps2_per_rad"] = e.k_theta_stderr;
+  out["lag_s"] = e.lag;
+  out["lag_stderr_s"] = e.lag_stderr;
+  out["rmse_m"] = e.rmse;
+  out["rows"] = e.rows;
+  out["parameters"] = to_numpy(e.parameters);
+  out["stderrs"] = to_numpy(e.stderrs);
+  out["parameter_names"] = std::vector<std::string>{"k_theta", "lag", "initial_position", "initial_velocity"};
+  out["correlation"] = to_numpy(e.correlation);
+  return out;
+}
+
+py::dict set_dict(const fitting::TrajectorySet& set) {
+  py::list vehicles;
+  for (const auto& v : set.vehicles) {
+    py::dict d;
+    d["id"] = v.id;
+    d["t_s"] = to_numpy(v.t);
+    d["x_m"] = to_numpy(v.x);
+    d["y_m"] = to_numpy(v.y);
+    d["vx_mps"] = to_numpy(v.vx);
+    d["vy_mps"] = to_numpy(v.vy);
+    d["length_m"] = v.length;
+    d["width_m"] = v.width;
+    d["vehicle_class"] = v.vehicle_class;
+    vehicles.append(d);
+  }
+  py::dict out;
+  out["source"] = set.source;
+  out["road_width_m"] = set.road_width;
+  out["class_names"] = set.class_names;
+  out["vehicles"] = vehicles;
+  return out;
+}
+
+py::dict read(const std::filesystem::path& path, const std::string& format, const py::dict& options) {
+  const auto number = [&](const char* key, double fallback) {
+    return options.contains(key) ? options[key].cast<double>() : fallback;
+  };
+  for (const auto& [key, value] : options) {
+    (void)value;
+    const std::string k = py::str(key);
+    static const std::vector<std::string> known = {"lane_width_m", "lanes", "follower_length_m", "leader_length_m",
+                                                   "road_section", "fps_hz", "road_width_m", "margin_m"};
+    if (std::find(known.begin(), known.end(), k) == known.end()) {
+      throw py::value_error("read_trajectories: unknown option '" + k + "'");
+    }
+  }
+  fitting::TrajectorySet set;
+  if (format == "csv") {
+    if (options.size() != 0) throw py::value_error("read_trajectories: the csv format takes no options");
+    py::gil_scoped_release release;
+    set = fitting::read_trajectories(path);
+  } else if (format == "fcdata") {
+    fitting::FcdataOptions o;
+    o.lane_width = number("lane_width_m", o.lane_width);
+    o.lanes = static_cast<int>(number("lanes", o.lanes));
+    o.follower_length = number("follower_length_m", o.follower_length);
+    o.leader_length = number("leader_length_m", o.leader_length);
+    py::gil_scoped_release release;
+    set = fitting::read_fcdata(path, o);
+  } else if (format == "songdo") {
+    fitting::SongdoOptions o;
+    if (options.contains("road_section")) o.road_section = options["road_section"].cast<std::string>();
+    o.fps = number("fps_hz", o.fps);
+    o.road_width = number("road_width_m", o.road_width);
+    o.margin = number("margin_m", o.margin);
+    py::gil_scoped_release release;
+    set = fitting::read_songdo(path, o);
+  } else {
+    throw py::value_error("read_trajectories: format '" + format + "' must be 'csv', 'fcdata' or 'songdo'");
+  }
+  return set_dict(set);
+}
+
+}  // namespace
+
+void bind_fitting(py::module_& m) {
+  m.def("fit_k_theta", &k_theta, py::arg("t_s"), py::arg("position_m"), py::arg("command_rad"),
+        py::kw_only(), py::arg("solver") = "ipopt",
+        R"(k_theta (m/s^2 per rad) and the attitude lag (s) of one axis from a flight log: times t_s,
+measured positions position_m (NaN where a row has no fix) and the attitude command command_rad in
+force from each row to the next (the x axis with the pitch command, y with roll). Returns the
+estimates with standard errors, the correlation of all four parameters and the solver result.)");
+  m.def("read_trajectories", &read, py::arg("path"), py::kw_only(), py::arg("format") = "csv",
+        py::arg("options") = py::dict(),
+        R"(Reads a trajectory file into the traffic schema: a dict with source, road_width_m,
+class_names and vehicles, a list of dicts (id, t_s, x_m across the road, y_m along it, vx_mps,
+vy_mps, length_m, width_m, vehicle_class). format: 'csv' (mast's schema: id,t,x,y,...),
+'fcdata' (Treiber's follower files; options lane_width_m, lanes, follower_length_m,
+leader_length_m) or 'songdo' (drone CSV; options road_section, fps_hz, road_width_m, margin_m).
+Raises ValueError naming the file and line of malformed input.)");
+}
+
+}  // namespace mast::python

@@ -1,0 +1,69 @@
+#include "python_convert.hpp"
+
+#include <stdexcept>
+
+namespace py = pybind11;
+
+namespace mast::python {
+
+py::array_t<double> to_numpy(const Eigen::VectorXd& v) {
+  py::array_t<double> out(v.size());
+  std::copy(v.data(), v.data() + v.size(), out.mutable_data());
+  return out;
+}
+
+py::array_t<double> to_numpy(const std::vector<double>& v) {
+  py::array_t<double> out(static_cast<py::ssize_t>(v.size()));
+  std::copy(v.begin(), v.end(), out.mutable_data());
+  return out;
+}
+
+py::array_t<double> to_numpy(const Eigen::MatrixXd& m) {
+  py::array_t<double> out({m.rows(), m.cols()});
+  auto w = out.mutable_unchecked<2>();
+  for (Eigen::Index i = 0; i < m.rows(); ++i)
+    for (Eigen::Index j = 0; j < m.cols(); ++j) w(i, j) = m(i, j);
+  return out;
+}
+
+py::dict result_dict(const nlp::Result& r) {
+  py::dict d;
+  d["status"] = std::string(nlp::to_string(r.status));
+  d["success"] = r.success();
+  d["solver"] = r.solver;
+  d["solver_code"] = r.solver_code;
+  d["solver_message"] = r.solver_message;
+  d["message"] = r.message;
+  d["x"] = to_numpy(r.x);
+  d["f"] = r.f;
+  d["max_violation"] = r.max_violation;
+  d["worst_constraint"] = r.worst_constraint;
+  d["iterations"] = r.iterations;
+  d["evaluations"] = r.evaluations;
+  d["wall_time_s"] = r.wall_time_s;
+  return d;
+}
+
+py::dict table_dict(const fitting::CsvTable& table) {
+  py::dict d;
+  for (const auto& name : table.columns()) d[py::str(name)] = to_numpy(table.column(name));
+  return d;
+}
+
+Eigen::MatrixXd square_matrix(const py::handle& obj, const std::string& what) {
+  const auto a = py::array_t<double, py::array::c_style | py::array::forcecast>::ensure(obj);
+  if (!a) throw py::value_error(what + ": not convertible to a float array");
+  if (a.ndim() != 2 || a.shape(0) != a.shape(1) || a.shape(0) == 0) {
+    std::string shape = "(";
+    for (py::ssize_t i = 0; i < a.ndim(); ++i) shape += (i ? ", " : "") + std::to_string(a.shape(i));
+    throw py::value_error(what + ": shape " + shape + (a.ndim() == 1 ? ",)" : ")") +
+                          " is not a non-empty square matrix");
+  }
+  const auto r = a.unchecked<2>();
+  Eigen::MatrixXd m(a.shape(0), a.shape(1));
+  for (py::ssize_t i = 0; i < a.shape(0); ++i)
+    for (py::ssize_t j = 0; j < a.shape(1); ++j) m(i, j) = r(i, j);
+  return m;
+}
+
+}  // namespace mast::python

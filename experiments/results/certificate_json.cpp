@@ -1,0 +1,64 @@
+#include "mast/experiments/results/certificate_json.hpp"
+
+#include <cmath>
+
+namespace mast::experiments {
+namespace {
+
+nlohmann::json check_json(const problems::LmiCertificateCheck& k) {
+  return {{"min_eig_p", k.min_eig_p}, {"max_eig_lyapunov", k.max_eig_lyapunov},
+          {"max_eig_jump", std::isfinite(k.max_eig_jump) ? nlohmann::json(k.max_eig_jump) : nlohmann::json()},
+          {"passed", k.passed()}};
+}
+
+}  // namespace
+
+nlohmann::json certificate_json(const problems::ModeFamily& family, const problems::DwellTimeCertificate& c) {
+  using nlohmann::json;
+  json j;
+  j["dimension"] = family.dimension();
+  j["modes"] = json::array();
+  for (std::size_t s = 0; s < family.modes.size(); ++s) {
+    json m = {{"name", family.names[s]},
+              {"morse", {{"alpha", c.morse.modes[s].alpha}, {"chi", c.morse.modes[s].chi},
+                         {"dwell_time", c.morse.modes[s].dwell_time}}}};
+    if (c.lyapunov) {
+      const auto& l = c.lyapunov->modes[s];
+      m["lyapunov"] = {{"alpha", l.alpha}, {"chi", l.chi}, {"dwell_time", l.dwell_time}};
+    }
+    j["modes"].push_back(m);
+  }
+  j["morse"] = c.morse.dwell_time;
+  j["lyapunov"] = c.lyapunov ? json(c.lyapunov->dwell_time) : json();
+  j["lmi"] = c.lmi ? json(c.lmi->dwell_time) : json();
+  if (c.lmi) {
+    j["lmi_certificate"] = {{"margin", c.lmi->certificate.margin},
+                            {"status", solvers::to_string(c.lmi->certificate.status)},
+                            {"uncertified_below", c.lmi->uncertified_below},
+                            {"solves", c.lmi->solves},
+                            {"check", check_json(c.lmi->certificate.check)}};
+  }
+  j["common_lyapunov"] = c.common_lyapunov
+                             ? json{{"feasible", c.common_lyapunov->feasible},
+                                    {"margin", c.common_lyapunov->margin},
+                                    {"status", solvers::to_string(c.common_lyapunov->status)},
+                                    {"check", check_json(c.common_lyapunov->check)}}
+                             : json();
+  j["lower_bound"] = c.lower_bound ? json(c.lower_bound->dwell_time) : json();
+  if (c.lower_bound && c.lower_bound->found) {
+    json names = json::array();
+    for (int m : c.lower_bound->witness.modes) names.push_back(family.names[m]);
+    j["witness"] = {{"modes", names}, {"durations", c.lower_bound->witness.durations},
+                    {"spectral_radius", c.lower_bound->witness.spectral_radius}};
+  } else {
+    j["witness"] = json();
+  }
+  j["dwell_time"] = c.dwell_time;
+  j["best"] = c.best;
+  j["status"] = c.status;
+  j["lmi_basis"] = c.lmi_basis.empty() ? json() : json(c.lmi_basis);
+  j["skipped"] = c.skipped;
+  return j;
+}
+
+}  // namespace mast::experiments
