@@ -20,10 +20,14 @@ if [ "${MAST_SKIP_FUZZ:-0}" != "1" ]; then
 fi
 
 if [ "${MAST_SKIP_SANITIZE:-0}" != "1" ]; then
-  echo "== Sanitizer build (address, undefined) and tests"
+  echo "== Sanitizer build (address, undefined; clang) and tests"
   # Debug keeps Eigen's own assertions on; -O1 -g1 keeps the build and the run fast enough.
-  # No Python module here: an ASan-built extension would need the sanitizer runtime preloaded into python.
-  bash "$root/scripts/build.sh" "$root/build-asan" -DMAST_SANITIZE=ON -DMAST_BUILD_TESTS=ON -DMAST_BUILD_BENCHMARKS=OFF -DMAST_BUILD_PYTHON=OFF \
+  # clang, not g++: with -fsanitize=undefined at -O1, g++ 12 takes 2-2.5x as long per file
+  # (68 s against 30 s for problems/traffic/lane_less_identification.cpp), and a second compiler
+  # checks the code too. No Python module here: an ASan-built extension would need the
+  # sanitizer runtime preloaded into python; no benchmarks (the Release leg builds them).
+  bash "$root/scripts/build.sh" "$root/build-asan" -DCMAKE_CXX_COMPILER=clang++ -DMAST_SANITIZE=ON \
+    -DMAST_BUILD_TESTS=ON -DMAST_BUILD_BENCHMARKS=OFF -DMAST_BUILD_PYTHON=OFF \
     -DCMAKE_BUILD_TYPE=Debug "-DCMAKE_CXX_FLAGS_DEBUG=-O1 -g1"
   export ASAN_OPTIONS="detect_leaks=1:abort_on_error=1:max_malloc_fill_size=0"
   export LSAN_OPTIONS="suppressions=$root/tests/sanitizer/lsan.supp"
@@ -32,6 +36,7 @@ if [ "${MAST_SKIP_SANITIZE:-0}" != "1" ]; then
   MAST_PROPERTY_CASES="${MAST_SANITIZE_PROPERTY_CASES:-200}" \
   MAST_COLLOCATION_CASES="${MAST_SANITIZE_COLLOCATION_CASES:-10}" \
   MAST_WORST_CASE_LINKS=30 MAST_WORST_CASE_TREES=5 MAST_K_THETA_SEEDS=5 MAST_K_THETA_FLIGHTS=1 MAST_DWELL_MODES=3 MAST_DWELL_FAMILIES=3 MAST_DWELL_FIFTY_LMI=0 MAST_LMI_CASES=10 MAST_GC_FAMILIES=2 MAST_TRAFFIC_CASES=5 MAST_TRAFFIC_FIT_SEEDS=10 \
+  MAST_EUCLIDEAN_CASES=4 MAST_FOLLOWER_SWITCH_CASES=4 MAST_K_THETA_LOG_SEEDS=5 \
     ctest --test-dir "$root/build-asan" --output-on-failure --no-tests=error -j "$(nproc)"
 fi
 echo "== all tests passed"

@@ -5,6 +5,7 @@
 
 #include "mast/problems/consensus_tracking/pursuit_tree.hpp"
 #include "mast/solvers/closed_form/min_max_pursuit.hpp"
+#include "python_convert.hpp"
 
 namespace py = pybind11;
 
@@ -22,13 +23,8 @@ solvers::PursuitLink link_of(double follower, double parent) {
 }
 
 py::dict link_time(double z, double zdot, double follower, double parent) {
-  const auto p = solvers::worst_case_capture(link_of(follower, parent), z, zdot);
-  py::dict out;
-  out["worst_case_time_s"] = p.duration;
-  out["switch_time_s"] = p.switch_time;
-  out["first_sign"] = p.first_sign;
-  out["first_arc_s"] = p.first_arc;
-  out["second_arc_s"] = p.second_arc;
+  py::dict out = profile_dict(solvers::worst_case_capture(link_of(follower, parent), z, zdot));
+  out["worst_case_time_s"] = out["duration_s"];  // the transfer of the relative state under b
   return out;
 }
 

@@ -4,6 +4,7 @@
 #include <pybind11/pybind11.h>
 
 #include <chrono>
+#include <memory>
 #include <cmath>
 
 #include "mast/problems/time_optimal/double_integrator_collocation.hpp"
@@ -42,26 +43,32 @@ void validate_cases(const FlatCases& c) {
   }
 }
 
+// The outputs' storage: six arrays of n cases (first_sign as int8).
+struct TransferOutputs {
+  double *duration, *switch_time, *first_arc, *second_arc, *peak;
+  std::int8_t* first_sign;
+};
+
+void transfer_loop(const FlatCases& c, const TransferOutputs& o) {
+  py::gil_scoped_release release;
+  for (py::ssize_t i = 0; i < c.n; ++i) {
+    const auto p = solvers::time_optimal_transfer(c.x0[i], c.v0[i], c.xf[i], c.vf[i], c.a[i]);
+    o.duration[i] = p.duration;
+    o.switch_time[i] = p.switch_time;
+    o.first_sign[i] = static_cast<std::int8_t>(p.first_sign);
+    o.first_arc[i] = p.first_arc;
+    o.second_arc[i] = p.second_arc;
+    o.peak[i] = p.peak_velocity;
+  }
+}
+
 py::dict transfer(const Flat& x0, const Flat& v0, const Flat& xf, const Flat& vf, const Flat& a) {
   const FlatCases c = flat_cases(x0, v0, xf, vf, a);
   validate_cases(c);
   py::array_t<double> duration(c.n), switch_time(c.n), first_arc(c.n), second_arc(c.n), peak(c.n);
   py::array_t<std::int8_t> first_sign(c.n);
-  double *d = duration.mutable_data(), *s = switch_time.mutable_data(), *f1 = first_arc.mutable_data(),
-         *f2 = second_arc.mutable_data(), *pk = peak.mutable_data();
-  std::int8_t* sg = first_sign.mutable_data();
-  {
-    py::gil_scoped_release release;
-    for (py::ssize_t i = 0; i < c.n; ++i) {
-      const auto p = solvers::time_optimal_transfer(c.x0[i], c.v0[i], c.xf[i], c.vf[i], c.a[i]);
-      d[i] = p.duration;
-      s[i] = p.switch_time;
-      sg[i] = static_cast<std::int8_t>(p.first_sign);
-      f1[i] = p.first_arc;
-      f2[i] = p.second_arc;
-      pk[i] = p.peak_velocity;
-    }
-  }
+  transfer_loop(c, {duration.mutable_data(), switch_time.mutable_data(), first_arc.mutable_data(),
+                    second_arc.mutable_data(), peak.mutable_data(), first_sign.mutable_data()});
   py::dict out;
   out["duration_s"] = duration;
   out["switch_time_s"] = switch_time;
@@ -72,27 +79,73 @@ py::dict transfer(const Flat& x0, const Flat& v0, const Flat& xf, const Flat& vf
   return out;
 }
 
-// The same loop into plain buffers, timed in C++: the baseline of docs/benchmarks.md.
-double transfer_loop_seconds(const Flat& x0, const Flat& v0, const Flat& xf, const Flat& vf, const Flat& a) {
-  const FlatCases c = flat_cases(x0, v0, xf, vf, a);
-  std::vector<double> d(c.n), s(c.n), f1(c.n), f2(c.n), pk(c.n);
-  std::vector<std::int8_t> sg(c.n);
-  py::gil_scoped_release release;
-  const auto t0 = std::chrono::steady_clock::now();
-  validate_cases(c);
-  for (py::ssize_t i = 0; i < c.n; ++i) {
-    const auto p = solvers::time_optimal_transfer(c.x0[i], c.v0[i], c.xf[i], c.vf[i], c.a[i]);
-    d[i] = p.duration;
-    s[i] = p.switch_time;
-    sg[i] = static_cast<std::int8_t>(p.first_sign);
-    f1[i] = p.first_arc;
-    f2[i] = p.second_arc;
-    pk[i] = p.peak_velocity;
+// One case from Python numbers: the scalar path, without NumPy's broadcasting machinery.
+py::dict transfer_scalar(double x0, double v0, double xf, double vf, double a) {
+  solvers::validate_transfer_inputs(x0, v0, xf, vf, a);
+  return profile_dict(solvers::time_optimal_transfer(x0, v0, xf, vf, a));
+}
+
+// Into arrays the caller owns (mast.time_optimal_transfer(..., out=...)): no allocation, so a
+// loop over batches touches no new memory.
+template <class T>
+T* writable(const py::dict& out, const char* key, py::ssize_t n) {
+  if (!out.contains(key)) throw py::value_error(std::string("out: missing array '") + key + "'");
+  auto a = py::reinterpret_borrow<py::array>(out[key]);
+  if (!py::isinstance<py::array_t<T>>(a) || !(a.flags() & py::array::c_style) || !a.writeable() || a.size() != n) {
+    throw py::value_error(std::string("out['") + key + "']: must be a writeable, C-contiguous " +
+                          (sizeof(T) == 1 ? "int8" : "float64") + " array of " + std::to_string(n) + " elements");
   }
-  const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-  volatile double sink = d[c.n / 2] + s[c.n / 2] + f1[0] + f2[0] + pk[0] + sg[0];
-  (void)sink;
-  return seconds;
+  return static_cast<T*>(a.mutable_data());
+}
+
+void transfer_into(const Flat& x0, const Flat& v0, const Flat& xf, const Flat& vf, const Flat& a,
+                   const py::dict& out) {
+  const FlatCases c = flat_cases(x0, v0, xf, vf, a);
+  const TransferOutputs o{writable<double>(out, "duration_s", c.n),    writable<double>(out, "switch_time_s", c.n),
+                          writable<double>(out, "first_arc_s", c.n),   writable<double>(out, "second_arc_s", c.n),
+                          writable<double>(out, "peak_velocity_mps", c.n), writable<std::int8_t>(out, "first_sign", c.n)};
+  validate_cases(c);
+  transfer_loop(c, o);
+}
+
+// The same loop in plain C++, timed inside the module for docs/benchmarks.md: once into freshly
+// allocated, uninitialised output buffers (as a C++ program that returns new arrays would, page
+// faults included) and once more into the same, already touched buffers (the arithmetic alone).
+py::dict transfer_loop_seconds(const Flat& x0, const Flat& v0, const Flat& xf, const Flat& vf, const Flat& a) {
+  const FlatCases c = flat_cases(x0, v0, xf, vf, a);
+  using clock = std::chrono::steady_clock;
+  double fresh_s = 0, warm_s = 0, sink = 0;
+  {
+    py::gil_scoped_release release;
+    const auto t0 = clock::now();
+    std::unique_ptr<double[]> d(new double[c.n]), s(new double[c.n]), f1(new double[c.n]), f2(new double[c.n]),
+        pk(new double[c.n]);
+    std::unique_ptr<std::int8_t[]> sg(new std::int8_t[c.n]);
+    auto loop = [&] {
+      validate_cases(c);
+      for (py::ssize_t i = 0; i < c.n; ++i) {
+        const auto p = solvers::time_optimal_transfer(c.x0[i], c.v0[i], c.xf[i], c.vf[i], c.a[i]);
+        d[i] = p.duration;
+        s[i] = p.switch_time;
+        sg[i] = static_cast<std::int8_t>(p.first_sign);
+        f1[i] = p.first_arc;
+        f2[i] = p.second_arc;
+        pk[i] = p.peak_velocity;
+      }
+    };
+    loop();
+    const auto t1 = clock::now();
+    loop();
+    const auto t2 = clock::now();
+    fresh_s = std::chrono::duration<double>(t1 - t0).count();
+    warm_s = std::chrono::duration<double>(t2 - t1).count();
+    if (c.n > 0) sink = d[c.n / 2] + s[c.n / 2] + f1[0] + f2[0] + pk[0] + sg[0];
+  }
+  py::dict out;
+  out["fresh_outputs_s"] = fresh_s;
+  out["warm_outputs_s"] = warm_s;
+  out["checksum"] = sink;
+  return out;
 }
 
 problems::CollocationScheme scheme_named(const std::string& name) {
@@ -130,6 +183,10 @@ py::dict min_time(double x0, double v0, double xf, double vf, double accel_max, 
 void bind_time_optimal(py::module_& m) {
   m.def("_time_optimal_transfer", &transfer, py::arg("x0_m"), py::arg("v0_mps"), py::arg("xf_m"),
         py::arg("vf_mps"), py::arg("accel_max_mps2"));
+  m.def("_time_optimal_transfer_scalar", &transfer_scalar, py::arg("x0_m"), py::arg("v0_mps"), py::arg("xf_m"),
+        py::arg("vf_mps"), py::arg("accel_max_mps2"));
+  m.def("_time_optimal_transfer_into", &transfer_into, py::arg("x0_m"), py::arg("v0_mps"), py::arg("xf_m"),
+        py::arg("vf_mps"), py::arg("accel_max_mps2"), py::arg("out"));
   m.def("_time_optimal_transfer_loop_seconds", &transfer_loop_seconds, py::arg("x0_m"), py::arg("v0_mps"),
         py::arg("xf_m"), py::arg("vf_mps"), py::arg("accel_max_mps2"));
   m.def("min_time_collocation", &min_time, py::arg("x0_m"), py::arg("v0_mps"), py::arg("xf_m"),

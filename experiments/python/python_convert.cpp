@@ -44,6 +44,17 @@ py::dict result_dict(const nlp::Result& r) {
   return d;
 }
 
+py::dict profile_dict(const solvers::TransferProfile& p) {
+  py::dict out;
+  out["duration_s"] = p.duration;
+  out["switch_time_s"] = p.switch_time;
+  out["first_sign"] = p.first_sign;
+  out["first_arc_s"] = p.first_arc;
+  out["second_arc_s"] = p.second_arc;
+  out["peak_velocity_mps"] = p.peak_velocity;
+  return out;
+}
+
 py::dict table_dict(const fitting::CsvTable& table) {
   py::dict d;
   for (const auto& name : table.columns()) d[py::str(name)] = to_numpy(table.column(name));

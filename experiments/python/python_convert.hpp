@@ -10,6 +10,7 @@
 #include <vector>
 
 #include "mast/fitting/data/csv_table.hpp"
+#include "mast/solvers/closed_form/time_optimal_transfer.hpp"
 #include "mast/solvers/nlp/result.hpp"
 
 namespace mast::python {
@@ -21,6 +22,9 @@ pybind11::array_t<double> to_numpy(const Eigen::MatrixXd& m);
 /// Keys status, success, solver, solver_code, solver_message, message, x, f, max_violation,
 /// worst_constraint, iterations, evaluations, wall_time_s.
 pybind11::dict result_dict(const nlp::Result& r);
+
+/// duration_s, switch_time_s, first_sign, first_arc_s, second_arc_s, peak_velocity_mps.
+pybind11::dict profile_dict(const solvers::TransferProfile& p);
 
 /// {column name: float64 array}.
 pybind11::dict table_dict(const fitting::CsvTable& table);

@@ -1,7 +1,9 @@
 // GCC 12 -O3 reports a false "iteration 2^63 invokes undefined behavior" inside Eigen's
 // assignment loop when it instantiates interval_defects<DoubleIntegrator1D, double> in this
 // unit (the loop runs over a fixed-size 2-vector); nothing here indexes out of range.
+#if defined(__GNUC__) && !defined(__clang__)
 #pragma GCC diagnostic ignored "-Waggressive-loop-optimizations"
+#endif
 
 #include "mast/problems/consensus_tracking/follower_min_time.hpp"
 

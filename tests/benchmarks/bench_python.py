@@ -28,9 +28,16 @@ x0, v0, xf, vf = (rng.uniform(-10, 10, N) for _ in range(4))
 a = rng.uniform(0.5, 2.0, N)
 
 python_s = median_seconds(lambda: mast.time_optimal_transfer(x0, v0, xf, vf, a))
-loop_s = statistics.median(_core._time_optimal_transfer_loop_seconds(x0, v0, xf, vf, a) for _ in range(REPEATS))
-print(f"closed form, {N} cases: mast.time_optimal_transfer {python_s / N * 1e9:.1f} ns/case, "
-      f"C++ loop {loop_s / N * 1e9:.1f} ns/case, ratio {python_s / loop_s:.2f}")
+buffers = mast.transfer_outputs(N)
+mast.time_optimal_transfer(x0, v0, xf, vf, a, out=buffers)  # touch them once
+into_s = median_seconds(lambda: mast.time_optimal_transfer(x0, v0, xf, vf, a, out=buffers))
+loops = [_core._time_optimal_transfer_loop_seconds(x0, v0, xf, vf, a) for _ in range(REPEATS)]
+fresh_s = statistics.median(r["fresh_outputs_s"] for r in loops)
+warm_s = statistics.median(r["warm_outputs_s"] for r in loops)
+print(f"closed form, {N} cases, ns per case: mast.time_optimal_transfer {python_s / N * 1e9:.1f}; "
+      f"C++ loop into new arrays {fresh_s / N * 1e9:.1f} (ratio {python_s / fresh_s:.2f}); "
+      f"C++ loop into touched arrays {warm_s / N * 1e9:.1f} (ratio {python_s / warm_s:.2f}); "
+      f"mast.time_optimal_transfer(out=...) {into_s / N * 1e9:.1f} (ratio {into_s / warm_s:.2f})")
 
 calls = 100_000
 

@@ -1,6 +1,7 @@
 // The shipped quadrotor configs run through `mast run` and say what the docs claim.
 #include <gtest/gtest.h>
 
+#include <cstdlib>
 #include <filesystem>
 #include <fstream>
 #include <nlohmann/json.hpp>
@@ -12,11 +13,12 @@ namespace fs = std::filesystem;
 
 namespace {
 
-nlohmann::json run_config(const std::string& name, fs::path& out) {
+// `overrides`: --set arguments, e.g. fewer logs where a sanitizer makes each flight slow.
+nlohmann::json run_config(const std::string& name, fs::path& out, const std::string& overrides = "") {
   out = fs::temp_directory_path() / ("mast_quad_" + name + "_" + std::to_string(::getpid()));
   fs::remove_all(out);
   const auto r = mast::testing::run_mast("run " + std::string(MAST_SOURCE_DIR) + "/experiments/quadrotor/" +
-                                         name + ".toml --no-plot --out " + out.string());
+                                         name + ".toml --no-plot --out " + out.string() + overrides);
   EXPECT_EQ(r.code, 0) << r.out;
   std::ifstream in(out / "summary.json");
   return nlohmann::json::parse(in);
@@ -39,7 +41,9 @@ TEST(QuadrotorExperiments, ApproximationStudyFindsWhereItBreaks) {
 
 TEST(QuadrotorExperiments, IdentificationSolvesEveryFitAndWritesALog) {
   fs::path out;
-  const auto s = run_config("k_theta_from_motion_capture", out);
+  // MAST_K_THETA_LOG_SEEDS: how many of the config's logs to fly (default: all 50).
+  const char* seeds = std::getenv("MAST_K_THETA_LOG_SEEDS");
+  const auto s = run_config("k_theta_from_motion_capture", out, seeds ? std::string(" --set log.seeds=") + seeds : "");
   const auto& o = s["outputs"];
   EXPECT_EQ(o["solved"].get<int>(), o["fits"].get<int>());
   EXPECT_LT(o["worst_relative_error"].get<double>(), 0.05);

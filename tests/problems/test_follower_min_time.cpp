@@ -168,7 +168,8 @@ TEST(FollowerMinTime, LeaderWithSeveralSwitchesBeforeCapture) {
   std::uniform_real_distribution<double> unit(0.0, 1.0);
   int many = 0;
   double worst = 0;
-  for (int c = 0; c < 8; ++c) {
+  const int cases = mast::testing::property_cases("MAST_FOLLOWER_SWITCH_CASES", 8);
+  for (int c = 0; c < cases; ++c) {
     const double beta = 1.0 + unit(rng), bp = 0.8 * beta * unit(rng);
     PiecewiseConstantInput u0;
     const int switches = 4 + static_cast<int>(3 * unit(rng));
@@ -194,9 +195,9 @@ TEST(FollowerMinTime, LeaderWithSeveralSwitchesBeforeCapture) {
     EXPECT_NEAR(num.duration, ref, 1e-3 * ref);
     expect_consistent(num, z0, zdot0, beta, u0);
   }
-  EXPECT_GE(many, 4) << "too few cases ended after two or more switches";
+  EXPECT_GE(many, cases / 2) << "too few cases ended after two or more switches";
   std::cout << "[ info ] several switches: worst relative difference " << worst << ", " << many
-            << " of 8 ended after >= 2 switches\n";
+            << " of " << cases << " ended after >= 2 switches\n";
 }
 
 TEST(FollowerMinTime, BadInputsNameTheQuantityAndTheLimit) {

@@ -116,3 +116,24 @@ def test_long_calls_release_the_gil():
         spins += 1
     t.join()
     assert spins > 1000, spins
+
+
+def test_out_arrays_receive_the_same_results_without_allocating():
+    rng = np.random.default_rng(5)
+    x0 = rng.uniform(-5, 5, (30, 4))
+    out = mast.transfer_outputs((30, 4))
+    returned = mast.time_optimal_transfer(x0, 1.0, 0.0, 0.0, 2.0, out=out)
+    assert returned is out
+    fresh = mast.time_optimal_transfer(x0, 1.0, 0.0, 0.0, 2.0)
+    for key in mast.TRANSFER_OUTPUTS:
+        assert np.array_equal(out[key], fresh[key]), key
+    with pytest.raises(ValueError, match="shape"):
+        mast.time_optimal_transfer(x0, 1.0, 0.0, 0.0, 2.0, out=mast.transfer_outputs((4, 30)))
+    bad = mast.transfer_outputs((30, 4))
+    bad["duration_s"] = np.empty((4, 30)).T  # right shape, not contiguous
+    with pytest.raises(ValueError, match="C-contiguous"):
+        mast.time_optimal_transfer(x0, 1.0, 0.0, 0.0, 2.0, out=bad)
+    bad = mast.transfer_outputs((30, 4))
+    bad["first_sign"] = np.empty((30, 4))  # float64 where int8 is expected
+    with pytest.raises(ValueError, match="int8"):
+        mast.time_optimal_transfer(x0, 1.0, 0.0, 0.0, 2.0, out=bad)

@@ -16,7 +16,7 @@ import os
 
 import numpy as np
 
-from ._core import (
+from ._core import (  # noqa: F401 (re-exported)
     __version__,
     certify,
     critical_exchange,
@@ -38,27 +38,58 @@ __all__ = [
     "__version__", "certify", "critical_exchange", "experiments_dir", "fit_k_theta", "fit_traffic",
     "min_time_collocation", "pursuit_existence", "pursuit_link_time", "read_trajectories", "run",
     "run_experiment", "sampled_consensus_spectral_radius", "shipped_configs", "simulate_traffic",
-    "solver_names", "time_optimal_transfer", "toml_text", "tree_time_bound",
+    "solver_names", "time_optimal_transfer", "toml_text", "transfer_outputs", "tree_time_bound",
 ]
 
 
-def time_optimal_transfer(x0_m, v0_mps, xf_m, vf_mps, accel_max_mps2):
+TRANSFER_OUTPUTS = ("duration_s", "switch_time_s", "first_sign", "first_arc_s", "second_arc_s",
+                    "peak_velocity_mps")
+
+
+def transfer_outputs(shape):
+    """Arrays for time_optimal_transfer(..., out=...): float64, first_sign int8, of `shape`."""
+    return {k: np.empty(shape, dtype=np.int8 if k == "first_sign" else np.float64) for k in TRANSFER_OUTPUTS}
+
+
+def time_optimal_transfer(x0_m, v0_mps, xf_m, vf_mps, accel_max_mps2, out=None):
     """Minimum-time transfer of x'' = u, |u| <= accel_max_mps2, from (x0_m, v0_mps) to
     (xf_m, vf_mps) in closed form (thesis (3.19)-(3.20)), over NumPy arrays that broadcast.
 
     Returns a dict of arrays of the broadcast shape (floats and ints for scalar input):
     duration_s, switch_time_s (after the start), first_sign (of the first input: +1, -1, 0 at
-    the target), first_arc_s, second_arc_s and peak_velocity_mps. Raises ValueError naming the
-    first bad case (accel_max_mps2 must be finite and > 0, the states finite).
+    the target), first_arc_s, second_arc_s and peak_velocity_mps. With out= (a dict from
+    transfer_outputs(shape)) the results are written there and `out` is returned: for repeated
+    large batches this saves allocating, and the kernel zeroing, new memory each call. Raises
+    ValueError naming the first bad case (accel_max_mps2 must be finite and > 0, the states
+    finite).
     """
-    arrays = np.broadcast_arrays(*(np.asarray(a, dtype=np.float64)
-                                   for a in (x0_m, v0_mps, xf_m, vf_mps, accel_max_mps2)))
+    args = (x0_m, v0_mps, xf_m, vf_mps, accel_max_mps2)
+    if out is None and all(type(v) in (float, int) for v in args):
+        try:
+            return _core._time_optimal_transfer_scalar(*args)
+        except ValueError as e:
+            raise ValueError(f"case 0: {e}") from None
+    arrays = np.broadcast_arrays(*(np.asarray(a, dtype=np.float64) for a in args))
     shape = arrays[0].shape
     flat = [np.ascontiguousarray(a).reshape(-1) for a in arrays]
-    out = _core._time_optimal_transfer(*flat)
+    if out is not None:
+        if not isinstance(out, dict):
+            raise ValueError("out: must be a dict of arrays from mast.transfer_outputs(shape)")
+        views = {}
+        for k in TRANSFER_OUTPUTS:
+            if k not in out:
+                raise ValueError(f"out: missing array '{k}'")
+            if np.shape(out[k]) != shape:
+                raise ValueError(f"out['{k}']: shape {np.shape(out[k])}, the inputs broadcast to {shape}")
+            if not isinstance(out[k], np.ndarray) or not out[k].flags.c_contiguous:
+                raise ValueError(f"out['{k}']: must be a C-contiguous NumPy array (see mast.transfer_outputs)")
+            views[k] = out[k].reshape(-1)  # a view: contiguous
+        _core._time_optimal_transfer_into(*flat, views)
+        return out
+    result = _core._time_optimal_transfer(*flat)
     if shape == ():
-        return {k: v[0].item() for k, v in out.items()}
-    return {k: v.reshape(shape) for k, v in out.items()}
+        return {k: v[0].item() for k, v in result.items()}
+    return {k: v.reshape(shape) for k, v in result.items()}
 
 
 def _toml_key(key):
