@@ -17,7 +17,9 @@ packages=(
   python3-matplotlib python3-numpy   # figures, drawn from the CSV results
   pybind11-dev python3-pybind11 python3-dev   # the Python module `mast` (pybind11 2.10, Debian's python3)
   python3-pytest           # the Python module's tests
-  clang                    # libFuzzer, for the fuzz run of the XBee frame decoder
+  clang libclang-rt-14-dev # libFuzzer for the fuzz run of the XBee frame decoder, and the sanitizer
+                           # leg's compiler; the runtimes (ASan, UBSan, libFuzzer) are only
+                           # recommended by clang, so they are named here
   libopenmpi-dev openmpi-bin   # Open MPI: `mpirun -n K mast sweep` spreads a sweep over ranks and machines
 )
 SUDO=""
