@@ -14,10 +14,10 @@
 #include "mast/experiments/cli/mintime_command.hpp"
 #include "mast/experiments/cli/sweep_command.hpp"
 #include "mast/experiments/config/config_error.hpp"
+#include "mast/experiments/results/output_directory.hpp"
 #include "mast/experiments/results/provenance.hpp"
 #include "mast/experiments/runner/list_configs.hpp"
 #include "mast/experiments/runner/run_config.hpp"
-#include "mast/experiments/results/output_directory.hpp"
 #include "mast/experiments/runner/suite.hpp"
 #include "mast/experiments/sweep/toml_override.hpp"
 
@@ -101,16 +101,9 @@ int main(int argc, char** argv) {
       return ex::exit_ok;
     }
     if (*run) {
-      ex::LoadedConfig loaded;
-      if (overrides.empty()) {
-        loaded = ex::load_config(config_path);
-      } else {
-        const auto text = ex::read_file(config_path);
-        if (!text) throw ex::InputError(config_path + ": cannot open config file");
-        std::vector<std::pair<std::string, nlohmann::json>> values;
-        for (const auto& o : overrides) values.push_back(ex::parse_key_value(o));
-        loaded = ex::load_config_text(ex::override_toml(*text, config_path, values), config_path);
-      }
+      std::vector<std::pair<std::string, nlohmann::json>> values;
+      for (const auto& o : overrides) values.push_back(ex::parse_key_value(o));
+      ex::LoadedConfig loaded = ex::load_config(config_path, values);
       ex::RunOptions options;
       options.out = out_dir;
       options.plot = !no_plot;
@@ -135,15 +128,16 @@ int main(int argc, char** argv) {
       return ex::exit_ok;
     }
     if (*list) {
+      const std::filesystem::path dir = ex::experiments_dir();
       nlohmann::json configs = nlohmann::json::array();
-      for (const auto& c : ex::shipped_configs(ex::experiments_dir())) {
+      for (const auto& c : ex::shipped_configs(dir)) {
         if (json) {
           configs.push_back({{"file", c.file.string()}, {"kind", c.kind}, {"description", c.description}});
         } else {
           std::cout << c.file.string() << "  [" << c.kind << "]  " << c.description << "\n";
         }
       }
-      if (json) std::cout << nlohmann::json{{"experiments_dir", ex::experiments_dir().string()}, {"configs", configs}}.dump() << "\n";
+      if (json) std::cout << nlohmann::json{{"experiments_dir", dir.string()}, {"configs", configs}}.dump() << "\n";
       return ex::exit_ok;
     }
     if (*mintime) return ex::run_mintime_command(mintime_args);

@@ -6,7 +6,6 @@
 #include <pybind11/stl/filesystem.h>
 
 #include "mast/experiments/config/config_error.hpp"
-#include "mast/experiments/results/output_directory.hpp"
 #include "mast/experiments/runner/list_configs.hpp"
 #include "mast/experiments/runner/run_config.hpp"
 #include "mast/solvers/nlp/solver.hpp"
@@ -55,18 +54,17 @@ py::object run_file(const fs::path& config, const fs::path& out_dir, bool plot) 
     py::gil_scoped_release release;
     outcome = ex::run_config(loaded, options);
   }
-  const auto text = ex::read_file(outcome.out / "summary.json");
-  if (!text) throw std::runtime_error((outcome.out / "summary.json").string() + ": missing after the run");
-  py::object summary = to_python(nlohmann::json::parse(*text));
+  py::object summary = to_python(outcome.summary);
   summary["out"] = outcome.out.string();
   return summary;
 }
 
 py::list shipped() {
   py::list out;
-  for (const auto& c : ex::shipped_configs(ex::experiments_dir())) {
+  const fs::path dir = ex::experiments_dir();
+  for (const auto& c : ex::shipped_configs(dir)) {
     py::dict d;
-    d["file"] = (ex::experiments_dir().parent_path() / c.file).string();
+    d["file"] = (dir.parent_path() / c.file).string();
     d["kind"] = c.kind;
     d["description"] = c.description;
     out.append(d);

@@ -62,31 +62,14 @@ void transfer_loop(const FlatCases& c, const TransferOutputs& o) {
   }
 }
 
-py::dict transfer(const Flat& x0, const Flat& v0, const Flat& xf, const Flat& vf, const Flat& a) {
-  const FlatCases c = flat_cases(x0, v0, xf, vf, a);
-  validate_cases(c);
-  py::array_t<double> duration(c.n), switch_time(c.n), first_arc(c.n), second_arc(c.n), peak(c.n);
-  py::array_t<std::int8_t> first_sign(c.n);
-  transfer_loop(c, {duration.mutable_data(), switch_time.mutable_data(), first_arc.mutable_data(),
-                    second_arc.mutable_data(), peak.mutable_data(), first_sign.mutable_data()});
-  py::dict out;
-  out["duration_s"] = duration;
-  out["switch_time_s"] = switch_time;
-  out["first_sign"] = first_sign;
-  out["first_arc_s"] = first_arc;
-  out["second_arc_s"] = second_arc;
-  out["peak_velocity_mps"] = peak;
-  return out;
-}
-
 // One case from Python numbers: the scalar path, without NumPy's broadcasting machinery.
 py::dict transfer_scalar(double x0, double v0, double xf, double vf, double a) {
   solvers::validate_transfer_inputs(x0, v0, xf, vf, a);
   return profile_dict(solvers::time_optimal_transfer(x0, v0, xf, vf, a));
 }
 
-// Into arrays the caller owns (mast.time_optimal_transfer(..., out=...)): no allocation, so a
-// loop over batches touches no new memory.
+// Into arrays of mast.transfer_outputs(n): new ones per call by default, or the caller's with
+// mast.time_optimal_transfer(..., out=...), so a loop over batches touches no new memory.
 template <class T>
 T* writable(const py::dict& out, const char* key, py::ssize_t n) {
   if (!out.contains(key)) throw py::value_error(std::string("out: missing array '") + key + "'");
@@ -114,37 +97,21 @@ void transfer_into(const Flat& x0, const Flat& v0, const Flat& xf, const Flat& v
 py::dict transfer_loop_seconds(const Flat& x0, const Flat& v0, const Flat& xf, const Flat& vf, const Flat& a) {
   const FlatCases c = flat_cases(x0, v0, xf, vf, a);
   using clock = std::chrono::steady_clock;
-  double fresh_s = 0, warm_s = 0, sink = 0;
-  {
-    py::gil_scoped_release release;
-    const auto t0 = clock::now();
-    std::unique_ptr<double[]> d(new double[c.n]), s(new double[c.n]), f1(new double[c.n]), f2(new double[c.n]),
-        pk(new double[c.n]);
-    std::unique_ptr<std::int8_t[]> sg(new std::int8_t[c.n]);
-    auto loop = [&] {
-      validate_cases(c);
-      for (py::ssize_t i = 0; i < c.n; ++i) {
-        const auto p = solvers::time_optimal_transfer(c.x0[i], c.v0[i], c.xf[i], c.vf[i], c.a[i]);
-        d[i] = p.duration;
-        s[i] = p.switch_time;
-        sg[i] = static_cast<std::int8_t>(p.first_sign);
-        f1[i] = p.first_arc;
-        f2[i] = p.second_arc;
-        pk[i] = p.peak_velocity;
-      }
-    };
-    loop();
-    const auto t1 = clock::now();
-    loop();
-    const auto t2 = clock::now();
-    fresh_s = std::chrono::duration<double>(t1 - t0).count();
-    warm_s = std::chrono::duration<double>(t2 - t1).count();
-    if (c.n > 0) sink = d[c.n / 2] + s[c.n / 2] + f1[0] + f2[0] + pk[0] + sg[0];
-  }
+  const auto t0 = clock::now();
+  std::unique_ptr<double[]> d(new double[c.n]), s(new double[c.n]), f1(new double[c.n]), f2(new double[c.n]),
+      pk(new double[c.n]);
+  std::unique_ptr<std::int8_t[]> sg(new std::int8_t[c.n]);
+  const TransferOutputs o{d.get(), s.get(), f1.get(), f2.get(), pk.get(), sg.get()};
+  validate_cases(c);
+  transfer_loop(c, o);
+  const auto t1 = clock::now();
+  validate_cases(c);
+  transfer_loop(c, o);
+  const auto t2 = clock::now();
   py::dict out;
-  out["fresh_outputs_s"] = fresh_s;
-  out["warm_outputs_s"] = warm_s;
-  out["checksum"] = sink;
+  out["fresh_outputs_s"] = std::chrono::duration<double>(t1 - t0).count();
+  out["warm_outputs_s"] = std::chrono::duration<double>(t2 - t1).count();
+  out["checksum"] = c.n > 0 ? d[c.n / 2] + s[c.n / 2] + f1[0] + f2[0] + pk[0] + sg[0] : 0.0;
   return out;
 }
 
@@ -181,8 +148,6 @@ py::dict min_time(double x0, double v0, double xf, double vf, double accel_max, 
 }  // namespace
 
 void bind_time_optimal(py::module_& m) {
-  m.def("_time_optimal_transfer", &transfer, py::arg("x0_m"), py::arg("v0_mps"), py::arg("xf_m"),
-        py::arg("vf_mps"), py::arg("accel_max_mps2"));
   m.def("_time_optimal_transfer_scalar", &transfer_scalar, py::arg("x0_m"), py::arg("v0_mps"), py::arg("xf_m"),
         py::arg("vf_mps"), py::arg("accel_max_mps2"));
   m.def("_time_optimal_transfer_into", &transfer_into, py::arg("x0_m"), py::arg("v0_mps"), py::arg("xf_m"),

@@ -8,6 +8,7 @@
 
 #include "mast/experiments/results/output_directory.hpp"
 #include "mast/experiments/results/provenance.hpp"
+#include "mast/experiments/sweep/toml_override.hpp"
 
 namespace mast::experiments {
 namespace fs = std::filesystem;
@@ -64,10 +65,10 @@ fs::path experiments_dir() {
   return fs::canonical(dir);  // in the build tree, the source folder the link points at
 }
 
-LoadedConfig load_config(const fs::path& file) {
+LoadedConfig load_config(const fs::path& file, const std::vector<std::pair<std::string, nlohmann::json>>& overrides) {
   const auto text = read_file(file);
   if (!text) throw InputError(file.string() + ": cannot open config file");
-  return load_config_text(*text, file);
+  return load_config_text(overrides.empty() ? *text : override_toml(*text, file.string(), overrides), file);
 }
 
 LoadedConfig load_config_text(const std::string& text, const fs::path& file) {
@@ -135,12 +136,11 @@ RunOutcome run_config(LoadedConfig& config, const RunOptions& options) {
   // A failed experiment is kept for inspection, but never in place of earlier good results.
   const fs::path target = result.success ? out : fs::path(out.string() + ".failed");
   staged.commit_to(target);
-  if (!options.quiet && !result.success) {  // on stderr, so stdout holds only what succeeded
-    std::cerr << "FAILED: " << config.kind->name << " -> " << target.string() << " (" << result.status << ")\n";
-  } else if (!options.quiet) {
-    std::cout << "ok: " << config.kind->name << " -> " << target.string() << " (" << result.status << ")\n";
+  if (!options.quiet) {  // a failure on stderr, so stdout holds only what succeeded
+    (result.success ? std::cout : std::cerr) << (result.success ? "ok: " : "FAILED: ") << config.kind->name << " -> "
+                                             << target.string() << " (" << result.status << ")\n";
   }
-  return {result.success, result.status, target};
+  return {result.success, result.status, target, std::move(summary)};
 }
 
 }  // namespace mast::experiments

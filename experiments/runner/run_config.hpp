@@ -19,8 +19,11 @@ struct LoadedConfig {
   std::unique_ptr<Experiment> experiment;
 };
 
-/// Parses and validates everything (unknown keys included); throws InputError.
-LoadedConfig load_config(const std::filesystem::path& file);
+/// Parses and validates everything (unknown keys included); throws InputError. `overrides`
+/// replace keys first (`mast run --set`; key syntax and errors of override_toml), and the
+/// loaded text, which the results keep, is the overridden one.
+LoadedConfig load_config(const std::filesystem::path& file,
+                         const std::vector<std::pair<std::string, nlohmann::json>>& overrides = {});
 /// The same for config text that stands for `file` (a sweep point's generated config).
 LoadedConfig load_config_text(const std::string& text, const std::filesystem::path& file);
 
@@ -34,6 +37,7 @@ struct RunOutcome {
   bool success = false;
   std::string status;
   std::filesystem::path out;
+  nlohmann::json summary;  // what summary.json holds
 };
 
 /// Runs a loaded config. Throws std::runtime_error when writing fails (nothing is committed

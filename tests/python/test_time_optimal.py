@@ -101,11 +101,12 @@ def test_long_calls_release_the_gil():
     # run only once the call had returned.
     n = 3_000_000
     flat = [np.linspace(-5, 5, n), np.zeros(n), np.zeros(n), np.zeros(n), np.ones(n)]
+    outputs = mast.transfer_outputs(n)
     started, done = threading.Event(), threading.Event()
 
     def work():
         started.set()
-        mast._core._time_optimal_transfer(*flat)
+        mast._core._time_optimal_transfer_into(*flat, outputs)
         done.set()
 
     t = threading.Thread(target=work)

@@ -72,24 +72,25 @@ def time_optimal_transfer(x0_m, v0_mps, xf_m, vf_mps, accel_max_mps2, out=None):
     arrays = np.broadcast_arrays(*(np.asarray(a, dtype=np.float64) for a in args))
     shape = arrays[0].shape
     flat = [np.ascontiguousarray(a).reshape(-1) for a in arrays]
-    if out is not None:
-        if not isinstance(out, dict):
-            raise ValueError("out: must be a dict of arrays from mast.transfer_outputs(shape)")
-        views = {}
-        for k in TRANSFER_OUTPUTS:
-            if k not in out:
-                raise ValueError(f"out: missing array '{k}'")
-            if np.shape(out[k]) != shape:
-                raise ValueError(f"out['{k}']: shape {np.shape(out[k])}, the inputs broadcast to {shape}")
-            if not isinstance(out[k], np.ndarray) or not out[k].flags.c_contiguous:
-                raise ValueError(f"out['{k}']: must be a C-contiguous NumPy array (see mast.transfer_outputs)")
-            views[k] = out[k].reshape(-1)  # a view: contiguous
-        _core._time_optimal_transfer_into(*flat, views)
-        return out
-    result = _core._time_optimal_transfer(*flat)
-    if shape == ():
-        return {k: v[0].item() for k, v in result.items()}
-    return {k: v.reshape(shape) for k, v in result.items()}
+    if out is None:
+        result = transfer_outputs(shape)
+    elif not isinstance(out, dict):
+        raise ValueError("out: must be a dict of arrays from mast.transfer_outputs(shape)")
+    else:
+        result = out
+    views = {}
+    for k in TRANSFER_OUTPUTS:
+        if k not in result:
+            raise ValueError(f"out: missing array '{k}'")
+        if np.shape(result[k]) != shape:
+            raise ValueError(f"out['{k}']: shape {np.shape(result[k])}, the inputs broadcast to {shape}")
+        if not isinstance(result[k], np.ndarray) or not result[k].flags.c_contiguous:
+            raise ValueError(f"out['{k}']: must be a C-contiguous NumPy array (see mast.transfer_outputs)")
+        views[k] = result[k].reshape(-1)  # a view: contiguous
+    _core._time_optimal_transfer_into(*flat, views)
+    if out is None and shape == ():
+        return {k: v.item() for k, v in result.items()}
+    return result
 
 
 def _toml_key(key):
