@@ -5,6 +5,9 @@
 #include <pybind11/stl.h>
 #include <pybind11/stl/filesystem.h>
 
+#include <algorithm>
+#include <map>
+
 #include "mast/fitting/k_theta/fit_k_theta.hpp"
 #include "mast/fitting/traffic_data/fcdata_reader.hpp"
 #include "mast/fitting/traffic_data/songdo_reader.hpp"
@@ -74,18 +77,25 @@ py::dict read(const std::filesystem::path& path, const std::string& format, cons
   const auto number = [&](const char* key, double fallback) {
     return options.contains(key) ? options[key].cast<double>() : fallback;
   };
+  // Each format's own options: one meant for another format is an error, not silently ignored.
+  static const std::map<std::string, std::vector<std::string>> known = {
+      {"csv", {}},
+      {"fcdata", {"lane_width_m", "lanes", "follower_length_m", "leader_length_m"}},
+      {"songdo", {"road_section", "fps_hz", "road_width_m", "margin_m"}}};
+  const auto format_options = known.find(format);
+  if (format_options == known.end()) {
+    throw py::value_error("read_trajectories: format '" + format + "' must be 'csv', 'fcdata' or 'songdo'");
+  }
   for (const auto& [key, value] : options) {
     (void)value;
     const std::string k = py::str(key);
-    static const std::vector<std::string> known = {"lane_width_m", "lanes", "follower_length_m", "leader_length_m",
-                                                   "road_section", "fps_hz", "road_width_m", "margin_m"};
-    if (std::find(known.begin(), known.end(), k) == known.end()) {
-      throw py::value_error("read_trajectories: unknown option '" + k + "'");
+    const auto& allowed = format_options->second;
+    if (std::find(allowed.begin(), allowed.end(), k) == allowed.end()) {
+      throw py::value_error("read_trajectories: unknown option '" + k + "' for the " + format + " format");
     }
   }
   fitting::TrajectorySet set;
   if (format == "csv") {
-    if (options.size() != 0) throw py::value_error("read_trajectories: the csv format takes no options");
     py::gil_scoped_release release;
     set = fitting::read_trajectories(path);
   } else if (format == "fcdata") {
@@ -104,8 +114,6 @@ py::dict read(const std::filesystem::path& path, const std::string& format, cons
     o.margin = number("margin_m", o.margin);
     py::gil_scoped_release release;
     set = fitting::read_songdo(path, o);
-  } else {
-    throw py::value_error("read_trajectories: format '" + format + "' must be 'csv', 'fcdata' or 'songdo'");
   }
   return set_dict(set);
 }

@@ -103,3 +103,7 @@ def test_readers_name_the_file_and_line_of_bad_input(tmp_path):
         mast.read_trajectories(bad, format="ngsim")
     with pytest.raises(ValueError, match="unknown option 'lane_width'"):
         mast.read_trajectories(bad, format="fcdata", options={"lane_width": 3.0})
+    with pytest.raises(ValueError, match="unknown option 'fps_hz' for the fcdata format"):
+        mast.read_trajectories(bad, format="fcdata", options={"fps_hz": 25.0})
+    with pytest.raises(ValueError, match="unknown option 'lanes' for the csv format"):
+        mast.read_trajectories(bad, options={"lanes": 3})
