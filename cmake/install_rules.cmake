@@ -1,11 +1,11 @@
 # cmake --install BUILD --prefix P: the libraries, their headers under P/include/mast/, the
 # program, the shipped configs, plot scripts and data (P/share/mast/experiments), and the CMake
-# package: find_package(mast CONFIG REQUIRED [COMPONENTS solvers dynamics ...]) gives mast::solvers,
+# package: find_package(mast CONFIG REQUIRED [COMPONENTS solvers dynamics ...]) gives mast::common, mast::solvers,
 # mast::dynamics, mast::problems, mast::fitting and mast::experiments.
 include(CMakePackageConfigHelpers)
 set(MAST_CMAKE_DIR ${CMAKE_INSTALL_LIBDIR}/cmake/mast)
 
-install(TARGETS mast_dynamics mast_solvers mast_problems mast_fitting mast_experiments
+install(TARGETS mast_common mast_dynamics mast_solvers mast_problems mast_fitting mast_experiments
   EXPORT mastTargets
   LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR}
   INCLUDES DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})

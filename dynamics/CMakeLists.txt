@@ -11,4 +11,4 @@ target_include_directories(mast_dynamics_cgal PRIVATE ${MAST_BUILD_INCLUDE})
 target_link_libraries(mast_dynamics_cgal PRIVATE CGAL::CGAL Eigen3::Eigen)
 
 mast_add_library(mast_dynamics dynamics ${MAST_DYNAMICS_SOURCES} $<TARGET_OBJECTS:mast_dynamics_cgal>)
-target_link_libraries(mast_dynamics PUBLIC Eigen3::Eigen PRIVATE CGAL::CGAL)
+target_link_libraries(mast_dynamics PUBLIC mast_common Eigen3::Eigen PRIVATE CGAL::CGAL)

@@ -26,6 +26,26 @@ struct DoubleIntegrator {
   }
 };
 
+/// One axis of (3.18) moved exactly through h seconds of constant acceleration u: the
+/// displacement v h + u h^2 / 2 (m) and the new velocity v + u h (m/s). Every simulation that
+/// steps between input switches uses these, rather than an integrator, so that sampled and
+/// event-driven runs agree to rounding.
+template <class T>
+constexpr T displacement(const T& v, const T& u, const T& h) {
+  return v * h + T(0.5) * u * h * h;
+}
+
+template <class T>
+struct AxisMotion {
+  T position;  // m
+  T velocity;  // m/s
+};
+
+template <class T>
+constexpr AxisMotion<T> exact_step(const T& p, const T& v, const T& u, const T& h) {
+  return {p + displacement(v, u, h), v + u * h};
+}
+
 using DoubleIntegrator1D = DoubleIntegrator<1>;
 using DoubleIntegrator2D = DoubleIntegrator<2>;
 

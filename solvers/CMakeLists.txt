@@ -2,7 +2,7 @@
 # header includes them, and consumers need none of them) and closed forms.
 file(GLOB_RECURSE MAST_SOLVERS_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cpp)
 mast_add_library(mast_solvers solvers ${MAST_SOLVERS_SOURCES})
-target_link_libraries(mast_solvers PUBLIC Eigen3::Eigen PRIVATE PkgConfig::IPOPT NLopt::nlopt)
+target_link_libraries(mast_solvers PUBLIC mast_common Eigen3::Eigen PRIVATE PkgConfig::IPOPT NLopt::nlopt)
 
 # CSDP (Debian libsdp-dev) solves the LMIs of solvers/sdp/. It ships neither a CMake package nor a
 # pkg-config file, so header and library are found by hand; it calls LAPACK and BLAS. (Its static

@@ -2,7 +2,7 @@ find_package(GTest REQUIRED)
 include(GoogleTest)
 
 # One test executable per top-level folder: tests/<folder>/*.cpp.
-foreach(folder solvers dynamics problems fitting experiments)
+foreach(folder common solvers dynamics problems fitting experiments)
   file(GLOB MAST_TEST_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/${folder}/*.cpp)
   if(MAST_TEST_SOURCES)
     add_executable(test_${folder} ${MAST_TEST_SOURCES})
@@ -13,6 +13,14 @@ foreach(folder solvers dynamics problems fitting experiments)
     gtest_discover_tests(test_${folder} DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600)
   endif()
 endforeach()
+
+# The include directions of the floors and of the rooms of experiments/ (the script's
+# self-test first plants one violation of each rule and checks that it is caught).
+find_package(Python3 REQUIRED COMPONENTS Interpreter)
+add_test(NAME include_directions_self_test
+  COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/architecture/check_includes.py --self-test)
+add_test(NAME include_directions
+  COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/architecture/check_includes.py ${MAST_ROOT})
 
 if(MAST_BUILD_BENCHMARKS)
   add_subdirectory(benchmarks)

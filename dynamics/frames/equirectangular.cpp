@@ -6,15 +6,10 @@
 #include <sstream>
 #include <stdexcept>
 #include <string>
+#include "mast/common/text.hpp"
 
 namespace mast::dynamics {
 namespace {
-
-std::string num(double v) {
-  std::ostringstream s;
-  s << std::setprecision(12) << v;
-  return s.str();
-}
 
 }  // namespace
 
@@ -23,7 +18,7 @@ EquirectangularProjection::EquirectangularProjection(const Geodetic& reference)
   check_geodetic(reference, "reference");
   // cos(lat*) -> 0 makes (4.2) singular; 1e-9 rad is 6 mm from the pole.
   if (std::abs(reference.latitude) > std::numbers::pi / 2 - 1e-9) {
-    throw std::invalid_argument("reference latitude = " + num(reference.latitude) +
+    throw std::invalid_argument("reference latitude = " + common::shortest(reference.latitude) +
                                 " rad is at a pole: the projection needs |lat*| < pi/2 - 1e-9 rad");
   }
   r_m_ = dynamics::meridian_radius(reference.latitude);
@@ -44,19 +39,19 @@ Eigen::Vector3d EquirectangularProjection::to_local(const Geodetic& p) const {
 
 Geodetic EquirectangularProjection::to_geodetic(const Eigen::Vector3d& local) const {
   if (!local.allFinite()) {
-    throw std::invalid_argument("local-level point (north " + num(local.x()) + ", east " +
-                                num(local.y()) + ", up " + num(local.z()) + ") m is not finite");
+    throw std::invalid_argument("local-level point (north " + common::shortest(local.x()) + ", east " +
+                                common::shortest(local.y()) + ", up " + common::shortest(local.z()) + ") m is not finite");
   }
   const double lat = reference_.latitude + local.x() / r_m_;
   if (std::abs(lat) > std::numbers::pi / 2) {
-    throw std::invalid_argument("north offset x = " + num(local.x()) + " m gives latitude " +
-                                num(rad_to_deg(lat)) + " deg, outside [-90, 90] deg");
+    throw std::invalid_argument("north offset x = " + common::shortest(local.x()) + " m gives latitude " +
+                                common::shortest(rad_to_deg(lat)) + " deg, outside [-90, 90] deg");
   }
   const double dlon = local.y() / r_east_;  // errata 4 (docs/errata.md): plus, the inverse of (4.2)
   if (std::abs(dlon) > std::numbers::pi) {
-    throw std::invalid_argument("east offset y = " + num(local.y()) +
+    throw std::invalid_argument("east offset y = " + common::shortest(local.y()) +
                                 " m exceeds half the parallel circle, " +
-                                num(std::numbers::pi * r_east_) + " m");
+                                common::shortest(std::numbers::pi * r_east_) + " m");
   }
   return {lat, wrap_angle(reference_.longitude + dlon), reference_.height + local.z()};
 }
@@ -80,7 +75,7 @@ std::vector<Eigen::Vector2d> team_in_arena_frame(
   for (std::size_t i = 0; i < virtual_units.size(); ++i) {
     if (!virtual_units[i].allFinite()) {
       throw std::invalid_argument("virtual unit " + std::to_string(i) + ": position (" +
-                                  num(virtual_units[i].x()) + ", " + num(virtual_units[i].y()) +
+                                  common::shortest(virtual_units[i].x()) + ", " + common::shortest(virtual_units[i].y()) +
                                   ") m is not finite");
     }
     out.push_back(virtual_units[i]);

@@ -5,25 +5,20 @@
 #include <sstream>
 #include <stdexcept>
 #include <string>
+#include "mast/common/text.hpp"
 
 namespace mast::dynamics {
 namespace {
 
 constexpr double kPi = std::numbers::pi;
 
-std::string num(double v) {
-  std::ostringstream s;
-  s << std::setprecision(12) << v;
-  return s.str();
-}
-
 // Throws unless |value| <= limit (rad); e.g. "reference latitude = 1.7 rad (97.4 deg) is outside
 // [-pi/2, pi/2] rad ([-90, 90] deg)".
 void check_angle(const char* what, const char* quantity, double value, double limit,
                  const char* limit_text) {
   if (std::isfinite(value) && std::abs(value) <= limit) return;
-  throw std::invalid_argument(std::string(what) + " " + quantity + " = " + num(value) + " rad (" +
-                              num(rad_to_deg(value)) + " deg) is " +
+  throw std::invalid_argument(std::string(what) + " " + quantity + " = " + common::shortest(value) + " rad (" +
+                              common::shortest(rad_to_deg(value)) + " deg) is " +
                               (std::isfinite(value) ? "outside " : "not finite; it must lie in ") +
                               limit_text);
 }
@@ -40,7 +35,7 @@ void check_geodetic(const Geodetic& p, const char* what) {
   check_angle(what, "latitude", p.latitude, kPi / 2, "[-pi/2, pi/2] rad ([-90, 90] deg)");
   check_angle(what, "longitude", p.longitude, kPi, "[-pi, pi] rad ([-180, 180] deg)");
   if (!std::isfinite(p.height)) {
-    throw std::invalid_argument(std::string(what) + " height = " + num(p.height) +
+    throw std::invalid_argument(std::string(what) + " height = " + common::shortest(p.height) +
                                 " m is not finite");
   }
 }
@@ -66,11 +61,11 @@ Eigen::Vector3d geodetic_to_ecef(const Geodetic& p) {
 
 Geodetic ecef_to_geodetic(const Eigen::Vector3d& ecef) {
   if (!ecef.allFinite()) {
-    throw std::invalid_argument("ECEF point (" + num(ecef.x()) + ", " + num(ecef.y()) + ", " +
-                                num(ecef.z()) + ") m is not finite");
+    throw std::invalid_argument("ECEF point (" + common::shortest(ecef.x()) + ", " + common::shortest(ecef.y()) + ", " +
+                                common::shortest(ecef.z()) + ") m is not finite");
   }
   if (ecef.norm() < 1e3) {
-    throw std::invalid_argument("ECEF point at " + num(ecef.norm()) +
+    throw std::invalid_argument("ECEF point at " + common::shortest(ecef.norm()) +
                                 " m from the Earth's centre: latitude undefined below 1000 m");
   }
   const double e2 = Wgs84::eccentricity_squared;

@@ -8,6 +8,7 @@
 #include <sstream>
 #include <stdexcept>
 #include <string>
+#include "mast/common/text.hpp"
 
 // Proof of the claim in the header (distributed tree == breadth_first_tree, rounds == depth+1).
 // Let d(i) be the graph distance from agent i to the leader (infinite if unreachable) and h_k(i)
@@ -32,15 +33,9 @@ namespace {
 
 constexpr int kNone = std::numeric_limits<int>::max();
 
-std::string num(double v) {
-  std::ostringstream s;
-  s << std::setprecision(12) << v;
-  return s.str();
-}
-
 void check_radius(const char* where, double r) {
   if (!(r > 0.0) || !std::isfinite(r))
-    throw std::invalid_argument(std::string(where) + ": communication radius r = " + num(r) +
+    throw std::invalid_argument(std::string(where) + ": communication radius r = " + common::shortest(r) +
                                 " must be positive and finite");
 }
 
@@ -162,7 +157,7 @@ CommunicationGraph communication_graph(const std::vector<double>& positions, dou
   for (int i = 0; i < n; ++i)
     if (!std::isfinite(positions[i]))
       throw std::invalid_argument("communication_graph: position of agent " + std::to_string(i) +
-                                  " is " + num(positions[i]) + " (must be finite)");
+                                  " is " + common::shortest(positions[i]) + " (must be finite)");
   CommunicationGraph g;
   g.neighbours.resize(n);
   for (int i = 0; i < n; ++i)
@@ -177,7 +172,7 @@ CommunicationGraph communication_graph(const std::vector<Eigen::Vector2d>& posit
   for (int i = 0; i < n; ++i)
     if (!positions[i].allFinite())
       throw std::invalid_argument("communication_graph: position of agent " + std::to_string(i) +
-                                  " is (" + num(positions[i].x()) + ", " + num(positions[i].y()) +
+                                  " is (" + common::shortest(positions[i].x()) + ", " + common::shortest(positions[i].y()) +
                                   ") (must be finite)");
   CommunicationGraph g;
   g.neighbours.resize(n);
@@ -280,13 +275,13 @@ void validate_tree(const std::vector<int>& parents, int leader,
   for (std::size_t i = 0; i < positions.size(); ++i)
     if (!std::isfinite(positions[i]))
       throw std::invalid_argument("validate_tree: position of agent " + std::to_string(i) +
-                                  " is " + num(positions[i]) + " (must be finite)");
+                                  " is " + common::shortest(positions[i]) + " (must be finite)");
   validate_core(parents, leader, static_cast<int>(positions.size()),
                 [&](int i, int p) -> std::string {
                   const double d = std::abs(positions[i] - positions[p]);
                   if (d <= r) return {};
-                  return "are " + num(d) + " m apart, outside communication radius r = " +
-                         num(r) + " m";
+                  return "are " + common::shortest(d) + " m apart, outside communication radius r = " +
+                         common::shortest(r) + " m";
                 });
 }
 
@@ -296,14 +291,14 @@ void validate_tree(const std::vector<int>& parents, int leader,
   for (std::size_t i = 0; i < positions.size(); ++i)
     if (!positions[i].allFinite())
       throw std::invalid_argument("validate_tree: position of agent " + std::to_string(i) +
-                                  " is (" + num(positions[i].x()) + ", " + num(positions[i].y()) +
+                                  " is (" + common::shortest(positions[i].x()) + ", " + common::shortest(positions[i].y()) +
                                   ") (must be finite)");
   validate_core(parents, leader, static_cast<int>(positions.size()),
                 [&](int i, int p) -> std::string {
                   const double d = (positions[i] - positions[p]).norm();
                   if (d <= r) return {};
-                  return "are " + num(d) + " m apart, outside communication radius r = " +
-                         num(r) + " m";
+                  return "are " + common::shortest(d) + " m apart, outside communication radius r = " +
+                         common::shortest(r) + " m";
                 });
 }
 

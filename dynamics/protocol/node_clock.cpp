@@ -3,6 +3,7 @@
 #include <cmath>
 #include <limits>
 #include <stdexcept>
+#include "mast/common/assert.hpp"
 
 namespace mast::dynamics::protocol {
 
@@ -45,12 +46,12 @@ void ReferenceSync::fit() {
 }
 
 double ReferenceSync::to_reference(double own) const {
-  if (!ready()) throw std::logic_error("ReferenceSync: no synchronisation pair yet");
+  MAST_ASSERT(ready(), "ReferenceSync: no synchronisation pair yet");
   return a_ + b_ * own;
 }
 
 double ReferenceSync::to_own(double reference) const {
-  if (!ready()) throw std::logic_error("ReferenceSync: no synchronisation pair yet");
+  MAST_ASSERT(ready(), "ReferenceSync: no synchronisation pair yet");
   return (reference - a_) / b_;
 }
 

@@ -54,7 +54,7 @@ class ReferenceSync {
   void add(double own, double reference);
   std::size_t pairs() const { return own_.size(); }
   bool ready() const { return !own_.empty(); }
-  /// The reference time at this node's local time `own`; throws std::logic_error if no pair.
+  /// The reference time at this node's local time `own`; throws common::InternalError if no pair.
   double to_reference(double own) const;
   /// This node's local time at which the reference clock shows `reference`.
   double to_own(double reference) const;

@@ -4,6 +4,7 @@
 #include <cmath>
 #include <sstream>
 #include <stdexcept>
+#include "mast/common/assert.hpp"
 
 namespace mast::dynamics::protocol {
 namespace {
@@ -126,7 +127,7 @@ void RadioChannel::submit(const Transmission& tx) {
     m << "radio channel: node " << tx.sender << " submitted a transmission starting at " << tx.start
       << " s, before one already submitted (" << last_start_ << " s) or the settled horizon ("
       << settled_to_ << " s)";
-    throw std::logic_error(m.str());
+    common::internal_error(__FILE__, __LINE__, "tx.start >= last_start_ && tx.start >= settled_to_", m.str());
   }
   last_start_ = tx.start;
   longest_ = std::max(longest_, tx.end - tx.start);

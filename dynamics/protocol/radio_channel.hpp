@@ -9,7 +9,7 @@
 // Use: submit transmissions in nondecreasing order of start (every protocol here is a discrete-
 // event loop), then settle(horizon) finalises every transmission that ends by the horizon and
 // returns what each node received. The caller promises that every transmission starting before
-// the horizon has been submitted; settle throws std::logic_error if a later submission breaks
+// the horizon has been submitted; settle throws common::InternalError (MAST_ASSERT) if a later submission breaks
 // that promise. TDMA and CSMA/CA run on this same channel, so their numbers compare.
 #include <Eigen/Core>
 #include <cstdint>

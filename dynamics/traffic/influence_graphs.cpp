@@ -5,6 +5,7 @@
 #include <cmath>
 #include <sstream>
 #include <stdexcept>
+#include "mast/common/assert.hpp"
 
 namespace mast::dynamics::traffic {
 
@@ -30,7 +31,7 @@ struct Layering {
         << " m) and " << j << " lie on a cycle of cone edges: their footprints overlap";
     throw std::invalid_argument(msg.str());
   }
-  throw std::logic_error("cycle_error: no vehicle left unlayered");
+  MAST_UNREACHABLE("cycle_error: no vehicle left unlayered");
 }
 
 /// Longest-path layers of every vehicle over `in` (in[i]: the vehicles i sees), the

@@ -33,7 +33,7 @@ nlohmann::json to_json(char axis, const fitting::KThetaEstimate& e) {
           {"lag_s", e.lag},
           {"lag_stderr_s", e.lag_stderr},
           {"rows", e.rows},
-          {"status", std::string(nlp::to_string(e.solve.status))},
+          {"status", std::string(solvers::to_string(e.solve.status))},
           {"solver_message", e.solve.message}};
 }
 

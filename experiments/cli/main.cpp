@@ -12,14 +12,13 @@
 #include "mast/experiments/cli/fit_command.hpp"
 #include "mast/experiments/cli/fit_traffic_command.hpp"
 #include "mast/experiments/cli/mintime_command.hpp"
+#include "mast/experiments/cli/run_command.hpp"
+#include "mast/experiments/cli/suite_command.hpp"
 #include "mast/experiments/cli/sweep_command.hpp"
 #include "mast/experiments/config/config_error.hpp"
+#include "mast/experiments/registry/shipped_kinds.hpp"
 #include "mast/experiments/results/output_directory.hpp"
 #include "mast/experiments/results/provenance.hpp"
-#include "mast/experiments/runner/list_configs.hpp"
-#include "mast/experiments/runner/run_config.hpp"
-#include "mast/experiments/runner/suite.hpp"
-#include "mast/experiments/sweep/toml_override.hpp"
 
 namespace ex = mast::experiments;
 
@@ -36,22 +35,12 @@ int main(int argc, char** argv) {
   app.fallthrough();
   const int cores = static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
 
-  std::string config_path, out_dir;
-  bool no_plot = false;
-  auto* run = app.add_subcommand("run", "Run an experiment config; writes summary.json, CSVs, figures");
-  run->add_option("config", config_path, "Experiment config (TOML)")->required();
-  run->add_option("--out", out_dir, "Output folder (default: results/<config name>)");
-  run->add_flag("--no-plot", no_plot, "Skip the plotting step");
-  std::vector<std::string> overrides;
-  run->add_option("--set", overrides,
-                  "Override a config key, KEY=VALUE (repeatable; dotted keys, [i] for array elements, "
-                  "as in sweep files); the results keep the config as run");
-
-  std::string validate_path;
-  auto* validate = app.add_subcommand("validate", "Check a config without running it");
-  validate->add_option("config", validate_path, "Experiment config (TOML)")->required();
-
-  auto* list = app.add_subcommand("list", "List the shipped experiment configs");
+  ex::RunArgs run_args;
+  auto* run = ex::add_run_command(app, run_args);
+  ex::ValidateArgs validate_args;
+  auto* validate = ex::add_validate_command(app, validate_args);
+  ex::ListArgs list_args;
+  auto* list = ex::add_list_command(app, list_args);
 
   ex::MintimeArgs mintime_args;
   auto* mintime = ex::add_mintime_command(app, mintime_args);
@@ -68,16 +57,9 @@ int main(int argc, char** argv) {
   sweep_args.threads = cores;
   auto* sweep = ex::add_sweep_command(app, sweep_args);
 
-  ex::SuiteOptions suite_options;
-  std::string suite_out = "results";
-  bool suite_no_plot = false;
-  auto* suite = app.add_subcommand("suite", "Run every shipped config and sweep; write an index report (index.md)");
-  suite->add_option("--out", suite_out, "Output folder (default: results)");
-  suite_options.threads = cores;
-  suite->add_option("--threads", suite_options.threads, "Configs run at once (default: the number of cores)")
-      ->check(CLI::Range(1, 1024));
-  suite->add_option("--only", suite_options.only, "Run only configs whose path contains one of these");
-  suite->add_flag("--no-plot", suite_no_plot, "Skip the plotting steps");
+  ex::SuiteArgs suite_args;
+  suite_args.threads = cores;
+  auto* suite = ex::add_suite_command(app, suite_args);
 
   try {
     app.parse(argc, argv);
@@ -100,46 +82,13 @@ int main(int argc, char** argv) {
       }
       return ex::exit_ok;
     }
-    if (*run) {
-      std::vector<std::pair<std::string, nlohmann::json>> values;
-      for (const auto& o : overrides) values.push_back(ex::parse_key_value(o));
-      ex::LoadedConfig loaded = ex::load_config(config_path, values);
-      ex::RunOptions options;
-      options.out = out_dir;
-      options.plot = !no_plot;
-      options.quiet = quiet || json;
-      const ex::RunOutcome r = ex::run_config(loaded, options);
-      if (json) {
-        std::cout << nlohmann::json{{"success", r.success}, {"status", r.status}, {"kind", loaded.kind->name},
-                                    {"out", r.out.string()}}
-                         .dump()
-                  << "\n";
-      }
-      return r.success ? ex::exit_ok : ex::exit_failed;
-    }
-    if (*validate) {
-      ex::LoadedConfig loaded = ex::load_config(validate_path);
-      if (json) {
-        std::cout << nlohmann::json{{"valid", true}, {"file", validate_path}, {"kind", loaded.kind->name}}.dump()
-                  << "\n";
-      } else {
-        std::cout << validate_path << ": valid " << loaded.kind->name << " config\n";
-      }
-      return ex::exit_ok;
-    }
-    if (*list) {
-      const std::filesystem::path dir = ex::experiments_dir();
-      nlohmann::json configs = nlohmann::json::array();
-      for (const auto& c : ex::shipped_configs(dir)) {
-        if (json) {
-          configs.push_back({{"file", c.file.string()}, {"kind", c.kind}, {"description", c.description}});
-        } else {
-          std::cout << c.file.string() << "  [" << c.kind << "]  " << c.description << "\n";
-        }
-      }
-      if (json) std::cout << nlohmann::json{{"experiments_dir", dir.string()}, {"configs", configs}}.dump() << "\n";
-      return ex::exit_ok;
-    }
+    // The front door owns the registry of experiment kinds and hands it to the harness.
+    const ex::ExperimentKinds& kinds = ex::shipped_experiment_kinds();
+    run_args.json = validate_args.json = list_args.json = suite_args.json = json;
+    run_args.quiet = suite_args.quiet = quiet;
+    if (*run) return ex::run_run_command(run_args, kinds);
+    if (*validate) return ex::run_validate_command(validate_args, kinds);
+    if (*list) return ex::run_list_command(list_args, kinds);
     if (*mintime) return ex::run_mintime_command(mintime_args);
     if (*fit_ktheta) return ex::run_fit_command(fit_args);
     if (*fit_traffic) return ex::run_fit_traffic_command(fit_traffic_args);
@@ -147,23 +96,9 @@ int main(int argc, char** argv) {
     if (*sweep) {
       sweep_args.json = json;
       sweep_args.no_progress = sweep_args.no_progress || quiet || json;
-      return ex::run_sweep_command(sweep_args);
+      return ex::run_sweep_command(sweep_args, kinds);
     }
-    if (*suite) {
-      suite_options.out = suite_out;
-      suite_options.plot = !suite_no_plot;
-      const ex::SuiteOutcome r = ex::run_suite(ex::experiments_dir(), suite_options);
-      if (json) {
-        std::cout << nlohmann::json{{"configs", r.configs}, {"failed", r.failed}, {"index", r.index.string()}}.dump()
-                  << "\n";
-      } else if (r.failed) {
-        std::cerr << "FAILED: " << r.configs << " configs, " << r.failed << " failed; report " << r.index.string()
-                  << "\n";
-      } else if (!quiet) {
-        std::cout << "ok: " << r.configs << " configs, 0 failed; report " << r.index.string() << "\n";
-      }
-      return r.failed ? ex::exit_failed : ex::exit_ok;
-    }
+    if (*suite) return ex::run_suite_command(suite_args, kinds);
     std::cout << app.help();
     return ex::exit_ok;
   } catch (const ex::InputError& e) {

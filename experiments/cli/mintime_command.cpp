@@ -48,7 +48,7 @@ CLI::App* add_mintime_command(CLI::App& app, MintimeArgs& args) {
   cmd->add_option("--scheme", args.scheme, "Collocation scheme")
       ->check(CLI::IsMember({"trapezoidal", "hermite-simpson"}));
   cmd->add_option("--solver", args.solver, "NLP back-end for collocation (ipopt, nlopt-slsqp, ...)")
-      ->check(CLI::IsMember(nlp::solver_names()));
+      ->check(CLI::IsMember(solvers::solver_names()));
   cmd->add_flag("--json", args.json, "Print one JSON object");
   return cmd;
 }
@@ -78,8 +78,8 @@ int run_mintime_command(const MintimeArgs& args) {
     out["peak_velocity_mps"] = p.peak_velocity;
   } else {
     problems::CollocationGrid grid{args.nodes, args.scheme == "trapezoidal"
-                                                   ? problems::CollocationScheme::Trapezoidal
-                                                   : problems::CollocationScheme::HermiteSimpson};
+                                                   ? problems::CollocationScheme::trapezoidal
+                                                   : problems::CollocationScheme::hermite_simpson};
     const auto r = problems::min_time_by_collocation(x0, v0, xf, vf, args.umax, grid, args.solver);
     out["duration"] = r.duration;
     out["switch_time"] = r.switch_time;
@@ -87,7 +87,7 @@ int run_mintime_command(const MintimeArgs& args) {
     out["nodes"] = args.nodes;
     out["scheme"] = args.scheme;
     out["solver"] = r.result.solver;
-    out["solver_status"] = std::string(nlp::to_string(r.result.status));
+    out["solver_status"] = std::string(solvers::to_string(r.result.status));
     out["solver_code"] = r.result.solver_code;
     out["solver_message"] = r.result.solver_message;
     out["iterations"] = r.result.iterations;

@@ -18,14 +18,14 @@ CLI::App* add_sweep_command(CLI::App& app, SweepArgs& a) {
   return cmd;
 }
 
-int run_sweep_command(const SweepArgs& a) {
+int run_sweep_command(const SweepArgs& a, const ExperimentKinds& kinds) {
   auto comm = make_sweep_communicator();  // before anything else: MPI_Init
   const SweepSpec spec = load_sweep(a.file);
   SweepRunOptions o;
   o.out = a.out.empty() ? std::filesystem::path("results") / spec.file.stem() : std::filesystem::path(a.out);
   o.threads = a.threads;
   o.progress = !a.no_progress;
-  const SweepOutcome r = run_sweep(spec, o, *comm);
+  const SweepOutcome r = run_sweep(kinds, spec, o, *comm);
   if (comm->rank() != 0) return 0;
   if (a.plot) draw_sweep_figure(o.out);
   if (a.json) {

@@ -4,6 +4,8 @@
 #include <CLI/CLI.hpp>
 #include <string>
 
+#include "mast/experiments/runner/experiment.hpp"
+
 namespace mast::experiments {
 
 struct SweepArgs {
@@ -15,6 +17,6 @@ struct SweepArgs {
 
 CLI::App* add_sweep_command(CLI::App& app, SweepArgs& args);
 /// Exit code: 0 when every point succeeded, 1 when some failed (the table lists them).
-int run_sweep_command(const SweepArgs& args);
+int run_sweep_command(const SweepArgs& args, const ExperimentKinds& kinds);
 
 }  // namespace mast::experiments

@@ -5,6 +5,7 @@
 #include <fstream>
 #include <sstream>
 #include <toml++/toml.h>
+#include "mast/common/text.hpp"
 
 namespace mast::experiments {
 namespace {
@@ -194,9 +195,7 @@ std::string ConfigTable::choice(const std::string& key,
   for (const auto& a : allowed) {
     if (a == v) return v;
   }
-  std::string list;
-  for (const auto& a : allowed) list += (list.empty() ? "" : ", ") + ("\"" + a + "\"");
-  fail(key, "is not one of " + list);
+  fail(key, "is not one of " + common::quoted_list(allowed));
 }
 
 std::string ConfigTable::choice_or(const std::string& key, const std::string& fallback,

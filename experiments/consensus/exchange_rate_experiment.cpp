@@ -13,16 +13,16 @@
 #include "mast/dynamics/consensus/sampled_consensus.hpp"
 #include "mast/experiments/consensus/consensus_ch6_kinds.hpp"
 #include "mast/experiments/consensus/network_config.hpp"
-#include "mast/experiments/consensus_tracking/consensus_config.hpp"
+#include "mast/common/text.hpp"
+#include "mast/experiments/results/json_number.hpp"
 
 namespace mast::experiments {
 namespace {
 
-using consensus::fixed;
-using consensus::number_or_null;
+using common::fixed;
 
 struct ExchangeSetup {
-  ch6::NetworkConfig net;
+  consensus::NetworkConfig net;
   std::vector<double> rates_hz;
   double duration = 400;  // s
   int substeps = 50;
@@ -58,11 +58,11 @@ class ExchangeRateExperiment : public Experiment {
     const double px = dynamics::consensus_point(L, s_.net.p0.col(0), s_.net.v0.col(0), gamma);
     const double py = dynamics::consensus_point(L, s_.net.p0.col(1), s_.net.v0.col(1), gamma);
 
-    fitting::CsvTable table({"rate_hz", "period_s", "spectral_radius", "predicted_converges",
+    common::CsvTable table({"rate_hz", "period_s", "spectral_radius", "predicted_converges",
                              "initial_disagreement_m", "final_disagreement_m",
                              "measured_rate_per_period", "simulated_converges", "agree",
                              "consensus_time_s", "thesis_converges"});
-    fitting::CsvTable traces({"rate_hz", "t_s", "disagreement_m", "max_speed_mps"});
+    common::CsvTable traces({"rate_hz", "t_s", "disagreement_m", "max_speed_mps"});
     std::ostringstream md;
     md << "Critical data-exchange rate " << fixed(crit.rate, 4) << " Hz (period "
        << fixed(crit.period, 4) << " s, first failing mode mu = " << fixed(crit.mu, 4) << ")\n\n"
@@ -153,7 +153,7 @@ class ExchangeRateExperiment : public Experiment {
 
 std::unique_ptr<Experiment> parse(const ConfigTable& root) {
   ExchangeSetup s;
-  s.net = ch6::read_network(root.table("network"), true);
+  s.net = consensus::read_network(root.table("network"), true);
   const ConfigTable ex = root.table("exchange");
   s.rates_hz = ex.numbers("rates_hz", Range{0.0, 1e3, false, true}, 1, 100);
   for (std::size_t k = 1; k < s.rates_hz.size(); ++k)

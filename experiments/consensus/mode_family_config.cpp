@@ -45,8 +45,8 @@ problems::ModeFamily explicit_modes(const ConfigTable& t) {
 
 dynamics::CommunicationGraph graph_of(const ConfigTable& g, int agents, const std::optional<double>& range,
                                       const ConfigTable& family) {
-  if (g.has("edges")) return dynamics::graph_from_edges(agents, ch6::read_edges(g, "edges", agents));
-  const Eigen::MatrixX2d rows = ch6::read_points(g, "positions", agents);
+  if (g.has("edges")) return dynamics::graph_from_edges(agents, consensus::read_edges(g, "edges", agents));
+  const Eigen::MatrixX2d rows = consensus::read_points(g, "positions", agents);
   if (!range) family.fail("range", "is missing: graphs given by positions need family.range (m)");
   std::vector<Eigen::Vector2d> p;
   for (Eigen::Index i = 0; i < rows.rows(); ++i) p.emplace_back(rows(i, 0), rows(i, 1));

@@ -5,7 +5,7 @@
 #include <algorithm>
 #include <stdexcept>
 
-namespace mast::experiments::ch6 {
+namespace mast::experiments::consensus {
 
 Eigen::MatrixX2d read_points(const ConfigTable& table, const std::string& key, int rows) {
   const auto m = table.matrix(key);
@@ -85,4 +85,4 @@ double diameter(const Eigen::MatrixX2d& p) {
   return d;
 }
 
-}  // namespace mast::experiments::ch6
+}  // namespace mast::experiments::consensus

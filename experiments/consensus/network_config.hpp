@@ -18,7 +18,7 @@
 #include "mast/dynamics/graphs/communication_graph.hpp"
 #include "mast/experiments/config/config_table.hpp"
 
-namespace mast::experiments::ch6 {
+namespace mast::experiments::consensus {
 
 struct NetworkConfig {
   dynamics::InteractionForm form = dynamics::InteractionForm::centroid;
@@ -46,4 +46,4 @@ std::string form_name(dynamics::InteractionForm form);
 double diameter(const Eigen::MatrixX2d& p);
 nlohmann::json points_json(const Eigen::MatrixX2d& p);
 
-}  // namespace mast::experiments::ch6
+}  // namespace mast::experiments::consensus

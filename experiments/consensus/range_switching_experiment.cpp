@@ -17,18 +17,18 @@
 #include "mast/experiments/consensus/consensus_ch6_kinds.hpp"
 #include "mast/experiments/consensus/mode_family_config.hpp"
 #include "mast/experiments/consensus/network_config.hpp"
-#include "mast/experiments/consensus_tracking/consensus_config.hpp"
 #include "mast/problems/dwell_time/consensus_family.hpp"
 #include "mast/problems/dwell_time/dwell_time_certificate.hpp"
+#include "mast/common/text.hpp"
+#include "mast/experiments/results/json_number.hpp"
 
 namespace mast::experiments {
 namespace {
 
-using consensus::fixed;
-using consensus::number_or_null;
+using common::fixed;
 
 struct SwitchingSetup {
-  ch6::NetworkConfig net;
+  consensus::NetworkConfig net;
   dynamics::RangeSwitchingOptions options;
   double duration = 40, consensus_distance = 5;
   problems::DwellTimeCertificateOptions certificate;
@@ -64,7 +64,7 @@ class RangeSwitchingExperiment : public Experiment {
               {"lower_bound", s_.certificate.lower_bound}}},
             {"thesis",
              {{"table", "6.6"},
-              {"final_m", ch6::points_json(s_.thesis_final)},
+              {"final_m", consensus::points_json(s_.thesis_final)},
               {"consensus_time_s", s_.thesis_time}}}};
   }
 
@@ -73,11 +73,11 @@ class RangeSwitchingExperiment : public Experiment {
     const auto tr = dynamics::simulate_range_switching_consensus(initial, s_.duration, s_.options);
     const int n = s_.net.agents();
 
-    fitting::CsvTable traj({"t_s", "agent", "x_m", "y_m", "vx_mps", "vy_mps", "graph",
+    common::CsvTable traj({"t_s", "agent", "x_m", "y_m", "vx_mps", "vy_mps", "graph",
                             "predicted_x_m", "predicted_y_m"});
-    fitting::CsvTable intervals({"interval", "start_s", "end_s", "dwell_s", "graph", "connected",
+    common::CsvTable intervals({"interval", "start_s", "end_s", "dwell_s", "graph", "connected",
                                  "agent", "predicted_x_m", "predicted_y_m"});
-    fitting::CsvTable switches({"t_s", "links_made", "links_broken"});
+    common::CsvTable switches({"t_s", "links_made", "links_broken"});
     std::size_t iv = 0;
     double t_consensus = NAN, max_speed = 0;
     for (std::size_t k = 0; k < tr.t.size(); ++k) {
@@ -90,7 +90,7 @@ class RangeSwitchingExperiment : public Experiment {
                       in.predicted_limit(i, 0), in.predicted_limit(i, 1)});
         max_speed = std::max(max_speed, st.velocity.row(i).norm());
       }
-      if (ch6::diameter(st.position) <= s_.consensus_distance) {
+      if (consensus::diameter(st.position) <= s_.consensus_distance) {
         if (std::isnan(t_consensus)) t_consensus = tr.t[k];
       } else {
         t_consensus = NAN;
@@ -121,7 +121,7 @@ class RangeSwitchingExperiment : public Experiment {
                      {"end_s", in.end},
                      {"dwell_s", in.dwell()},
                      {"graph", in.graph},
-                     {"predicted_limit_m", ch6::points_json(in.predicted_limit)}});
+                     {"predicted_limit_m", consensus::points_json(in.predicted_limit)}});
     }
     nlohmann::json graphs = nlohmann::json::array();
     std::vector<dynamics::CommunicationGraph> connected;
@@ -138,7 +138,7 @@ class RangeSwitchingExperiment : public Experiment {
     nlohmann::json sw_json = nlohmann::json::array();
     for (const auto& sw : tr.switches)
       sw_json.push_back({{"t_s", sw.t}, {"made", sw.made}, {"broken", sw.broken},
-                         {"position_m", ch6::points_json(sw.position)}});
+                         {"position_m", consensus::points_json(sw.position)}});
 
     nlohmann::json cert_json = nullptr;
     double certified = NAN, morse = NAN, lyapunov = NAN;
@@ -197,11 +197,11 @@ class RangeSwitchingExperiment : public Experiment {
                       {"intervals", ivs},
                       {"graphs_visited", graphs},
                       {"consensus_point_kinks", kinks},
-                      {"final_m", ch6::points_json(pf)},
-                      {"final_diameter_m", ch6::diameter(pf)},
+                      {"final_m", consensus::points_json(pf)},
+                      {"final_diameter_m", consensus::diameter(pf)},
                       {"consensus_time_s", number_or_null(t_consensus)},
                       {"max_speed_mps", max_speed},
-                      {"thesis_final_m", ch6::points_json(s_.thesis_final)},
+                      {"thesis_final_m", consensus::points_json(s_.thesis_final)},
                       {"thesis_final_mean_m", {thesis_mean(0), thesis_mean(1)}},
                       {"thesis_consensus_time_s", s_.thesis_time},
                       {"certificate", cert_json},
@@ -211,7 +211,7 @@ class RangeSwitchingExperiment : public Experiment {
                       {"final_minus_last_prediction_m", final_gap},
                       {"shortest_measured_connected_dwell_s", number_or_null(std::isfinite(min_connected_dwell) ? min_connected_dwell : NAN)},
                       {"measured_dwell_respects_certificate", dwell_ok}};
-    result.success = tr.completed && ch6::diameter(pf) <= s_.consensus_distance;
+    result.success = tr.completed && consensus::diameter(pf) <= s_.consensus_distance;
     result.status = result.success ? "consensus reached over the switching graph"
                                    : (tr.completed ? "no consensus within the horizon" : tr.message);
     return result;
@@ -223,7 +223,7 @@ class RangeSwitchingExperiment : public Experiment {
 
 std::unique_ptr<Experiment> parse(const ConfigTable& root) {
   SwitchingSetup s;
-  s.net = ch6::read_network(root.table("network"), false);
+  s.net = consensus::read_network(root.table("network"), false);
   const ConfigTable sw = root.table("switching");
   auto& o = s.options;
   o.form = s.net.form;
@@ -239,7 +239,7 @@ std::unique_ptr<Experiment> parse(const ConfigTable& root) {
   s.consensus_distance = sw.number_or("consensus_distance_m", 5.0, Range::positive());
   if (auto c = root.optional_table("certificate")) s.certificate = read_certificate_options(*c);
   const ConfigTable th = root.table("thesis");
-  s.thesis_final = ch6::read_points(th, "final_m", s.net.agents());
+  s.thesis_final = consensus::read_points(th, "final_m", s.net.agents());
   s.thesis_time = th.number("consensus_time_s", Range::non_negative());
   return std::make_unique<RangeSwitchingExperiment>(std::move(s));
 }

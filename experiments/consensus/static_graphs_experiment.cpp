@@ -13,17 +13,17 @@
 
 #include "mast/experiments/consensus/consensus_ch6_kinds.hpp"
 #include "mast/experiments/consensus/network_config.hpp"
-#include "mast/experiments/consensus_tracking/consensus_config.hpp"
+#include "mast/common/text.hpp"
+#include "mast/experiments/results/json_number.hpp"
 
 namespace mast::experiments {
 namespace {
 
-using consensus::fixed;
-using consensus::number_or_null;
+using common::fixed;
 
 struct StaticCase {
   std::string name, title, thesis_table;
-  ch6::NetworkConfig net;
+  consensus::NetworkConfig net;
   Eigen::MatrixX2d thesis_final;
   double thesis_time = 0;
 };
@@ -44,7 +44,7 @@ class StaticGraphsExperiment : public Experiment {
                        {"title", c.title},
                        {"thesis_table", c.thesis_table},
                        {"network", c.net.inputs()},
-                       {"thesis_final_m", ch6::points_json(c.thesis_final)},
+                       {"thesis_final_m", consensus::points_json(c.thesis_final)},
                        {"thesis_consensus_time_s", c.thesis_time}});
     return {{"simulation",
              {{"duration_s", s_.duration},
@@ -54,8 +54,8 @@ class StaticGraphsExperiment : public Experiment {
   }
 
   ExperimentResult run() const override {
-    fitting::CsvTable traj({"case", "t_s", "agent", "x_m", "y_m", "vx_mps", "vy_mps"});
-    fitting::CsvTable points({"case", "agent", "initial_x_m", "initial_y_m", "simulated_final_x_m",
+    common::CsvTable traj({"case", "t_s", "agent", "x_m", "y_m", "vx_mps", "vy_mps"});
+    common::CsvTable points({"case", "agent", "initial_x_m", "initial_y_m", "simulated_final_x_m",
                               "simulated_final_y_m", "predicted_x_m", "predicted_y_m",
                               "thesis_final_x_m", "thesis_final_y_m"});
     std::ostringstream md;
@@ -83,7 +83,7 @@ class StaticGraphsExperiment : public Experiment {
           traj.add_row({static_cast<double>(ci), t, static_cast<double>(i), p(i, 0), p(i, 1), v(i, 0), v(i, 1)});
           max_speed = std::max(max_speed, v.row(i).norm());
         }
-        if (ch6::diameter(p) <= s_.consensus_distance) {
+        if (consensus::diameter(p) <= s_.consensus_distance) {
           if (std::isnan(t_consensus)) t_consensus = t;
         } else {
           t_consensus = NAN;
@@ -124,10 +124,10 @@ class StaticGraphsExperiment : public Experiment {
                      {"thesis_table", c.thesis_table},
                      {"consensus_weights", std::vector<double>(w.data(), w.data() + w.size())},
                      {"predicted_consensus_point_m", {predicted(0), predicted(1)}},
-                     {"simulated_final_m", ch6::points_json(final_p)},
+                     {"simulated_final_m", consensus::points_json(final_p)},
                      {"max_distance_final_to_predicted_m", gap},
                      {"plain_mean_initial_m", {plain_mean(0), plain_mean(1)}},
-                     {"thesis_final_m", ch6::points_json(c.thesis_final)},
+                     {"thesis_final_m", consensus::points_json(c.thesis_final)},
                      {"thesis_final_mean_m", {thesis_mean(0), thesis_mean(1)}},
                      {"thesis_mean_minus_predicted_m", (thesis_mean - predicted).norm()},
                      {"consensus_time_s", number_or_null(t_consensus)},
@@ -166,8 +166,8 @@ std::unique_ptr<Experiment> parse(const ConfigTable& root) {
     c.name = t.string("name");
     c.title = t.string_or("title", c.name);
     c.thesis_table = t.string("thesis_table");
-    c.net = ch6::read_network(t, true);
-    c.thesis_final = ch6::read_points(t, "thesis_final_m", 0);
+    c.net = consensus::read_network(t, true);
+    c.thesis_final = consensus::read_points(t, "thesis_final_m", 0);
     if (c.thesis_final.rows() > c.net.agents()) t.fail("thesis_final_m", "has more rows than agents");
     c.thesis_time = t.number("thesis_consensus_time_s", Range::non_negative());
     s.cases.push_back(std::move(c));

@@ -1,10 +1,11 @@
 #include "mast/experiments/consensus_tracking/consensus_config.hpp"
+#include "mast/experiments/results/json_number.hpp"
 
 #include <cmath>
 #include <cstdio>
 #include <stdexcept>
 
-namespace mast::experiments::consensus {
+namespace mast::experiments::consensus_tracking {
 
 double read_k_theta(const ConfigTable& root) {
   return root.table("vehicle").number("k_theta_mps2_per_deg", Range{0.0, 10.0, false, true});
@@ -120,13 +121,5 @@ nlohmann::json PairConfig::inputs() const {
           {"loop", loop_inputs(loop)}};
 }
 
-std::string fixed(double v, int digits) {
-  if (std::isnan(v)) return "-";
-  char buf[64];
-  std::snprintf(buf, sizeof buf, "%.*f", digits, v);
-  return buf;
-}
 
-nlohmann::json number_or_null(double v) { return std::isfinite(v) ? nlohmann::json(v) : nlohmann::json(); }
-
-}  // namespace mast::experiments::consensus
+}  // namespace mast::experiments::consensus_tracking

@@ -19,7 +19,7 @@
 #include "mast/experiments/config/config_table.hpp"
 #include "mast/problems/consensus_tracking/sampled_tree_simulation.hpp"
 
-namespace mast::experiments::consensus {
+namespace mast::experiments::consensus_tracking {
 
 /// [vehicle] k_theta_mps2_per_deg, in m/s^2 per degree.
 double read_k_theta(const ConfigTable& root);
@@ -52,10 +52,4 @@ struct PairConfig {
 
 PairConfig read_pair(const ConfigTable& root);
 
-/// Fixed-point text with `digits` decimals; "-" for NaN (a quantity the run did not reach).
-std::string fixed(double v, int digits = 2);
-
-/// Numbers for JSON: NaN becomes null.
-nlohmann::json number_or_null(double v);
-
-}  // namespace mast::experiments::consensus
+}  // namespace mast::experiments::consensus_tracking

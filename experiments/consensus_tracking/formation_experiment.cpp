@@ -12,11 +12,14 @@
 #include "mast/experiments/consensus_tracking/consensus_config.hpp"
 #include "mast/experiments/consensus_tracking/consensus_kinds.hpp"
 #include "mast/solvers/closed_form/min_max_pursuit.hpp"
+#include "mast/common/text.hpp"
+#include "mast/experiments/results/json_number.hpp"
 
 namespace mast::experiments {
+using common::fixed;
 namespace {
 
-using namespace consensus;
+using namespace consensus_tracking;
 
 constexpr int kAxes = 2;
 const char* const kAxisName[kAxes] = {"x", "y"};
@@ -87,14 +90,14 @@ class FormationExperiment : public Experiment {
   }
 
   ExperimentResult run() const override {
-    fitting::CsvTable agents_csv(
+    common::CsvTable agents_csv(
         {"case", "agent", "parent", "depth", "x0_m", "y0_m", "xf_m", "yf_m", "thesis_xf_m",
          "thesis_yf_m", "offset_x_m", "offset_y_m", "handoff_x_s", "handoff_y_s", "consensus_x_s",
          "consensus_y_s", "thesis_consensus_x_s", "thesis_consensus_y_s", "distance_x_m",
          "distance_y_m", "thesis_distance_x_m", "thesis_distance_y_m", "overshoot_x_m",
          "overshoot_y_m", "formation_overshoot_x_m", "formation_overshoot_y_m",
          "max_separation_x_m", "max_separation_y_m"});
-    fitting::CsvTable traj({"case", "agent", "t_s", "x_m", "y_m", "vx_mps", "vy_mps", "ux_mps2",
+    common::CsvTable traj({"case", "agent", "t_s", "x_m", "y_m", "vx_mps", "vy_mps", "ux_mps2",
                             "uy_mps2", "ex_m", "ey_m"});
     std::ostringstream md;
     nlohmann::json cases_out = nlohmann::json::array();

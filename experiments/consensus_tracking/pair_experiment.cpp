@@ -11,11 +11,14 @@
 #include "mast/experiments/consensus_tracking/consensus_config.hpp"
 #include "mast/experiments/consensus_tracking/consensus_kinds.hpp"
 #include "mast/solvers/closed_form/min_max_pursuit.hpp"
+#include "mast/common/text.hpp"
+#include "mast/experiments/results/json_number.hpp"
 
 namespace mast::experiments {
+using common::fixed;
 namespace {
 
-using namespace consensus;
+using namespace consensus_tracking;
 
 struct PairSetup {
   PairConfig pair;
@@ -65,8 +68,8 @@ class PairExperiment : public Experiment {
     const solvers::PursuitLink link{1, 0, s_.pair.follower_bound(), s_.pair.leader_bound()};
     const double worst = solvers::worst_case_capture(link, e0.position, e0.velocity).duration;
 
-    fitting::CsvTable traj({"run", "t_s", "e_m", "e_rate_mps", "u_mps2", "pid"});
-    fitting::CsvTable points({"point", "run", "t_s", "e_m", "e_rate_mps"});
+    common::CsvTable traj({"run", "t_s", "e_m", "e_rate_mps", "u_mps2", "pid"});
+    common::CsvTable points({"point", "run", "t_s", "e_m", "e_rate_mps"});
     points.add_row({0, -1, 0, e0.position, e0.velocity});  // A
     std::vector<SwitchPoint> switches;
     std::vector<problems::AgentOutcome> outcomes;
@@ -88,7 +91,7 @@ class PairExperiment : public Experiment {
       ++run_index;
     }
     // S^0 of (5.5) with errata 1: e = -e'|e'| / (2 b); branch -1 is S^{0,-} (e' <= 0).
-    fitting::CsvTable curve({"branch", "e_rate_mps", "e_m"});
+    common::CsvTable curve({"branch", "e_rate_mps", "e_m"});
     const double vmax = 1.2 * std::max(max_speed, 0.1);
     for (int branch : {-1, 1})
       for (int j = 0; j <= 200; ++j) {

@@ -12,11 +12,14 @@
 
 #include "mast/experiments/consensus_tracking/consensus_config.hpp"
 #include "mast/experiments/consensus_tracking/consensus_kinds.hpp"
+#include "mast/common/text.hpp"
+#include "mast/experiments/results/json_number.hpp"
 
 namespace mast::experiments {
+using common::fixed;
 namespace {
 
-using namespace consensus;
+using namespace consensus_tracking;
 
 struct SweepSetup {
   PairConfig pair;
@@ -105,11 +108,11 @@ class SweepExperiment : public Experiment {
     for (double t : s_.thesis_time) thesis_mean += t;
     thesis_mean /= static_cast<double>(s_.thesis_time.size());
 
-    fitting::CsvTable sweep({"rate_hz", "sample_period_s", "z0_m", "zdot0_mps", "handoff_time_s",
+    common::CsvTable sweep({"rate_hz", "sample_period_s", "z0_m", "zdot0_mps", "handoff_time_s",
                              "consensus_time_s", "consensus_minus_mean_s", "rms_position_m",
                              "rms_velocity_mps", "rms_combined", "overshoot_m", "max_separation_m",
                              "tracked", "thesis_consensus_time_s", "thesis_rms"});
-    fitting::CsvTable traj({"rate_hz", "sample_period_s", "t_s", "e_m", "e_rate_mps", "u_mps2"});
+    common::CsvTable traj({"rate_hz", "sample_period_s", "t_s", "e_m", "e_rate_mps", "u_mps2"});
     std::ostringstream md;
     md << "| T_s (ms) | z(0) (m) | z'(0) (m/s) | t_bar (s) | t_bar - t_mean (s) | thesis t_bar (s) "
           "| thesis t_bar - t_mean (s) | hand-off (s) | RMS dev. e (m) | RMS dev. e' (m/s) | "

@@ -8,12 +8,12 @@ def main():
     est = read_csv(folder, "estimates.csv")
     n = len(est["seed"])
     fig, ax = plt.subplots(figsize=(7, 4))
-    for axis, marker in ((0, "o"), (1, "s")):
-        rows = [i for i in range(n) if int(est["axis"][i]) == axis]
-        ax.errorbar([est["seed"][i] + (0.15 if axis else -0.15) for i in rows],
+    for axis, marker in (("x", "o"), ("y", "s")):
+        rows = [i for i in range(n) if est["axis"][i] == axis]
+        ax.errorbar([est["seed"][i] + (0.15 if axis == "y" else -0.15) for i in rows],
                     [est["k_theta_mps2_per_rad"][i] for i in rows],
                     yerr=[2 * est["stderr_mps2_per_rad"][i] for i in rows], fmt=marker, capsize=3,
-                    label=f"{'x (pitch)' if axis == 0 else 'y (roll)'} +- 2 sigma")
+                    label=f"{'x (pitch)' if axis == 'x' else 'y (roll)'} +- 2 sigma")
     ax.axhline(est["true_k_theta_mps2_per_rad"][0], color="k", ls="--", lw=1, label="true gain")
     ax.set_xlabel("seed")
     ax.set_ylabel("k_theta (m/s^2 per rad)")

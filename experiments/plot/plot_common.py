@@ -12,14 +12,22 @@ import matplotlib.pyplot as plt  # noqa: E402
 
 
 def read_csv(folder, name):
-    """Returns {column: [float, ...]} of folder/name."""
+    """Returns {column: [value, ...]} of folder/name: floats, except in text columns (a
+    parameter's name, a window's role), whose values stay strings."""
     path = os.path.join(folder, name)
     with open(path, newline="") as f:
         rows = list(csv.reader(f))
     if not rows:
         sys.exit(f"{path}: empty CSV")
     header, body = rows[0], rows[1:]
-    return {h: [float(r[i]) for r in body] for i, h in enumerate(header)}
+    out = {}
+    for i, h in enumerate(header):
+        column = [r[i] for r in body]
+        try:
+            out[h] = [float(v) for v in column]
+        except ValueError:
+            out[h] = column
+    return out
 
 
 def save(fig, folder, name):

@@ -31,7 +31,8 @@ def main():
             idx = sorted(idx, key=lambda k: t[x_key][k])
             xs = [t[x_key][k] for k in idx]
             ys = [t[out][k] for k in idx]
-            a.plot(xs, ys, ".-", ms=3, lw=1, label=None if label is None else f"{params[1]} = {label:.3g}")
+            text = label if isinstance(label, str) else f"{label:.3g}"
+            a.plot(xs, ys, ".-", ms=3, lw=1, label=None if label is None else f"{params[1]} = {text}")
         bad = [k for k, s in enumerate(t["success"]) if s == 0]
         if bad:
             a.plot([t[x_key][k] for k in bad], [t[out][k] for k in bad], "rx", label="failed point")
@@ -40,7 +41,8 @@ def main():
         a.grid(True, alpha=0.3)
         if n == 0 and (len(groups) > 1 or bad):
             a.legend(fontsize=6)
-        if min(xs) > 0 and max(xs) / min(xs) > 50:
+        numeric = all(isinstance(x, float) for x in xs)  # a text parameter (a choice) is categorical
+        if numeric and min(xs) > 0 and max(xs) / min(xs) > 50:
             a.set_xscale("log")
     for a in list(axes.flat)[len(outputs):]:
         a.axis("off")

@@ -11,7 +11,7 @@ def main():
     p = read_csv(folder, "predictions.csv")
     r = read_csv(folder, "rms_over_time.csv")
     windows = sorted(set(int(w) for w in p["window"]))
-    role = {int(p["window"][i]): ("calibration" if p["role"][i] == 0 else "validation") for i in range(len(p["window"]))}
+    role = {int(p["window"][i]): p["role"][i] for i in range(len(p["window"]))}
 
     fig, axes = plt.subplots(2, len(windows), figsize=(6 * len(windows), 7), squeeze=False)
     for c, w in enumerate(windows):

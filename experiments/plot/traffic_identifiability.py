@@ -1,27 +1,22 @@
 """Figure of a traffic_identifiability run: every seed's estimate with its 2-sigma interval,
 per parameter, against the true value (intervals that miss the truth in red)."""
-import json
-import os
-
 from plot_common import folder_argument, plt, read_csv, save
 
 
 def main():
     folder = folder_argument()
     e = read_csv(folder, "estimates.csv")
-    with open(os.path.join(folder, "plot_parameters.json")) as f:
-        names = json.load(f)["parameters"]
-    params = sorted(set(int(q) for q in e["parameter"]))
+    params = list(dict.fromkeys(e["parameter"]))  # the parameters' names, in the table's order
     fig, axes = plt.subplots(len(params), 1, figsize=(9, 2.2 * len(params)), squeeze=False)
-    for a, q in enumerate(params):
+    for a, name in enumerate(params):
         ax = axes[a][0]
-        idx = [i for i, v in enumerate(e["parameter"]) if int(v) == q and e["status"][i] == 0]
+        idx = [i for i, v in enumerate(e["parameter"]) if v == name and e["status"][i] == "ok"]
         for i in idx:
             inside = e["inside_2sigma"][i] == 1
             ax.errorbar(e["seed"][i], e["estimate"][i], yerr=2 * e["stderr"][i], fmt="o", ms=3,
                         color="C0" if inside else "C3", lw=0.8)
         ax.axhline(e["truth"][idx[0]] if idx else 0, color="k", lw=1)
-        ax.set_ylabel(names[q])
+        ax.set_ylabel(name)
     axes[-1][0].set_xlabel("seed")
     axes[0][0].set_title("estimates with 2-sigma intervals (red: the interval misses the truth, black)")
     save(fig, folder, "estimates.png")

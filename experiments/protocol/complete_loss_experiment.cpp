@@ -8,16 +8,16 @@
 #include <cmath>
 #include <sstream>
 
-#include "mast/experiments/consensus_tracking/consensus_config.hpp"
 #include "mast/experiments/protocol/protocol_config.hpp"
 #include "mast/experiments/protocol/protocol_kinds.hpp"
+#include "mast/common/text.hpp"
+#include "mast/experiments/results/json_number.hpp"
 
 namespace mast::experiments {
 namespace {
 
 namespace dp = dynamics::protocol;
-using consensus::fixed;
-using consensus::number_or_null;
+using common::fixed;
 
 struct CompleteLossConfig {
   int agents = 6, node = 3;
@@ -42,10 +42,10 @@ class CompleteLossExperiment : public Experiment {
   }
 
   ExperimentResult run() const override {
-    fitting::CsvTable table({"drift_change_ppm", "sent_during_loss", "last_sent_after_loss_s", "first_collision_after_loss_s",
+    common::CsvTable table({"drift_change_ppm", "sent_during_loss", "last_sent_after_loss_s", "first_collision_after_loss_s",
                              "predicted_collision_after_loss_s", "predicted_collides", "collides", "sent_after_return",
                              "worst_error_after_return_s"});
-    fitting::CsvTable series({"drift_change_ppm", "t_after_loss_s", "slot_error_s"});
+    common::CsvTable series({"drift_change_ppm", "t_after_loss_s", "slot_error_s"});
     std::ostringstream md;
     md << "| drift change (ppm) | sent while deaf | last sent (s after loss) | first collision (s after loss) | "
           "predicted guard / drift (s) | sent after return |\n|---|---|---|---|---|---|\n";

@@ -10,16 +10,16 @@
 #include "mast/dynamics/protocol/consensus_cosimulation.hpp"
 #include "mast/dynamics/protocol/ideal_exchange.hpp"
 #include "mast/experiments/consensus/network_config.hpp"
-#include "mast/experiments/consensus_tracking/consensus_config.hpp"
 #include "mast/experiments/protocol/protocol_config.hpp"
 #include "mast/experiments/protocol/protocol_kinds.hpp"
+#include "mast/common/text.hpp"
+#include "mast/experiments/results/json_number.hpp"
 
 namespace mast::experiments {
 namespace {
 
 namespace dp = dynamics::protocol;
-using consensus::fixed;
-using consensus::number_or_null;
+using common::fixed;
 
 struct Case {
   std::string name, network;  // ideal | tdma | csma
@@ -52,17 +52,17 @@ class ConsensusOverExperiment : public Experiment {
                        {"area_m", {k.width, k.height}}});
     const auto& o = c_.cosim;
     return {{"consensus", {{"runs", c_.runs}, {"first_seed", c_.seed}, {"duration_s", o.duration},
-                           {"form", ch6::form_name(o.form)}, {"damping_per_s", o.damping},
+                           {"form", consensus::form_name(o.form)}, {"damping_per_s", o.damping},
                            {"max_speed_mps", o.max_speed}, {"neighbour_timeout_s", o.neighbour_timeout},
-                           {"consensus_radius_m", o.consensus_radius}, {"initial_m", ch6::points_json(c_.p0)}}},
+                           {"consensus_radius_m", o.consensus_radius}, {"initial_m", consensus::points_json(c_.p0)}}},
             {"clocks", c_.clocks.inputs()}, {"tdma", protocol::tdma_inputs(c_.tdma)},
             {"csma", protocol::csma_inputs(c_.csma)}, {"cases", cases}};
   }
 
   ExperimentResult run() const override {
-    fitting::CsvTable table({"case", "agents", "runs", "reached", "time_to_consensus_s", "time_sd_s", "time_max_s",
+    common::CsvTable table({"case", "agents", "runs", "reached", "time_to_consensus_s", "time_sd_s", "time_max_s",
                              "eta_r", "worst_outage_s", "final_disagreement_m"});
-    fitting::CsvTable traces({"case", "t_s", "disagreement_m"});
+    common::CsvTable traces({"case", "t_s", "disagreement_m"});
     std::ostringstream md;
     md << "| case | agents | runs reaching consensus | time to consensus (s) | eta_r | worst outage (s) | final "
           "disagreement (m) |\n|---|---|---|---|---|---|---|\n";
@@ -138,7 +138,7 @@ std::unique_ptr<Experiment> parse(const ConfigTable& root) {
   c.cosim.max_speed = s.number_or("max_speed_mps", 0.0, Range::non_negative());
   c.cosim.neighbour_timeout = s.number("neighbour_timeout_s", Range::positive());
   c.cosim.consensus_radius = s.number_or("consensus_radius_m", 5.0, Range::positive());
-  c.p0 = ch6::read_points(s, "initial_m", 0);
+  c.p0 = consensus::read_points(s, "initial_m", 0);
   c.clocks = protocol::read_clocks(root);
   c.tdma = protocol::read_tdma(root);
   const dp::ChannelOptions channel = protocol::read_channel(root);

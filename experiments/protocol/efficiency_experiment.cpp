@@ -7,16 +7,16 @@
 #include <cmath>
 #include <sstream>
 
-#include "mast/experiments/consensus_tracking/consensus_config.hpp"
 #include "mast/experiments/protocol/protocol_config.hpp"
 #include "mast/experiments/protocol/protocol_kinds.hpp"
+#include "mast/common/text.hpp"
+#include "mast/experiments/results/json_number.hpp"
 
 namespace mast::experiments {
 namespace {
 
 namespace dp = dynamics::protocol;
-using consensus::fixed;
-using consensus::number_or_null;
+using common::fixed;
 
 struct Scenario {
   std::string name;
@@ -50,10 +50,10 @@ class EfficiencyExperiment : public Experiment {
   }
 
   ExperimentResult run() const override {
-    fitting::CsvTable table({"scenario", "agents", "runs", "eta_t", "eta_t_sd", "eta_r", "eta_r_sd", "thesis_eta_t",
+    common::CsvTable table({"scenario", "agents", "runs", "eta_t", "eta_t_sd", "eta_r", "eta_r_sd", "thesis_eta_t",
                              "thesis_eta_r", "channel_loss", "collided", "worst_outage_s", "outage_bound_s",
                              "mean_latency_s", "frame_s"});
-    fitting::CsvTable per_run({"scenario", "run", "eta_t", "eta_r"});
+    common::CsvTable per_run({"scenario", "run", "eta_t", "eta_r"});
     std::ostringstream md;
     md << "| scenario | nodes | runs | eta_t (mast) | eta_r (mast) | eta_t (thesis) | eta_r (thesis) | channel loss | "
           "collided | worst outage (s) | bound (s) |\n|---|---|---|---|---|---|---|---|---|---|---|\n";

@@ -5,15 +5,15 @@
 #include <cmath>
 #include <sstream>
 
-#include "mast/experiments/consensus_tracking/consensus_config.hpp"
 #include "mast/experiments/protocol/protocol_config.hpp"
 #include "mast/experiments/protocol/protocol_kinds.hpp"
+#include "mast/common/text.hpp"
 
 namespace mast::experiments {
 namespace {
 
 namespace dp = dynamics::protocol;
-using consensus::fixed;
+using common::fixed;
 
 struct LinkBreakConfig {
   int agents = 6, node = 3, break_frame = 260, frames = 400;
@@ -63,7 +63,7 @@ class LinkBreakExperiment : public Experiment {
     }
     std::vector<std::string> cols = {"frame", "sent", "mode", "slot_error_s"};
     for (int k = 0; k <= n; ++k) cols.push_back("heard_node_" + std::to_string(k));
-    fitting::CsvTable table(cols);
+    common::CsvTable table(cols);
     const int settle = c_.break_frame + static_cast<int>(std::ceil(c_.tdma.reference_timeout / T)) + 1;
     long after = 0, kept = 0, derived = 0, reference_after = 0;
     double worst = 0;

@@ -6,15 +6,15 @@
 #include <cmath>
 #include <sstream>
 
-#include "mast/experiments/consensus_tracking/consensus_config.hpp"
 #include "mast/experiments/protocol/protocol_config.hpp"
 #include "mast/experiments/protocol/protocol_kinds.hpp"
+#include "mast/common/text.hpp"
 
 namespace mast::experiments {
 namespace {
 
 namespace dp = dynamics::protocol;
-using consensus::fixed;
+using common::fixed;
 
 struct SetupConfig {
   int agents = 6, runs = 50, frames = 20;
@@ -57,7 +57,7 @@ class SetupExperiment : public Experiment {
       all_sending.push_back(last);
       errors.push_back(p.max_sync_error());
     }
-    fitting::CsvTable table({"packet", "is_slot_start", "thesis_s", "mast_run0_s", "mast_mean_s", "mast_sd_s"});
+    common::CsvTable table({"packet", "is_slot_start", "thesis_s", "mast_run0_s", "mast_mean_s", "mast_sd_s"});
     std::ostringstream md;
     md << "| packet | thesis (s) | mast, run 0 (s) | mast, mean +- sd over " << c_.runs << " runs (s) |\n|---|---|---|---|\n";
     for (std::size_t k = 0; k < sync_by_packet.size(); ++k) {
@@ -74,7 +74,7 @@ class SetupExperiment : public Experiment {
        << "Every node sending by " << fixed(all.mean, 3) << " +- " << fixed(all.sd, 3) << " s (max "
        << fixed(all.max, 3) << " s); largest synchronisation error in the first " << c_.frames
        << " frames " << fixed(err.max * 1e3, 3) << " ms (thesis: below 2 ms).\n";
-    fitting::CsvTable runs({"run", "setup_s", "all_sending_s", "max_sync_error_s"});
+    common::CsvTable runs({"run", "setup_s", "all_sending_s", "max_sync_error_s"});
     for (int r = 0; r < c_.runs; ++r)
       runs.add_row({static_cast<double>(r), setup[static_cast<std::size_t>(r)], all_sending[static_cast<std::size_t>(r)], errors[static_cast<std::size_t>(r)]});
     ExperimentResult result;

@@ -34,16 +34,16 @@
 #include <stdexcept>
 
 #include "mast/dynamics/protocol/csma_ca.hpp"
-#include "mast/experiments/consensus_tracking/consensus_config.hpp"
 #include "mast/experiments/protocol/protocol_config.hpp"
 #include "mast/experiments/protocol/protocol_kinds.hpp"
+#include "mast/common/text.hpp"
+#include "mast/experiments/results/json_number.hpp"
 
 namespace mast::experiments {
 namespace {
 
 namespace dp = dynamics::protocol;
-using consensus::fixed;
-using consensus::number_or_null;
+using common::fixed;
 
 // s per advance. The positions are static, so the window changes no result.
 constexpr double kWindow = 0.02;
@@ -196,7 +196,7 @@ class TdmaVsCsmaExperiment : public Experiment {
   double airtime(int bytes) const { return bytes * c_.channel.bits_per_byte / c_.channel.bit_rate; }
 
   ExperimentResult report(const std::vector<Row>& rows) const {
-    fitting::CsvTable table({"protocol", "agents", "runs", "rate_per_node_hz", "offered_load", "eta_r", "eta_r_sd",
+    common::CsvTable table({"protocol", "agents", "runs", "rate_per_node_hz", "offered_load", "eta_r", "eta_r_sd",
                              "updates_per_link_hz", "worst_outage_s", "p99_outage_s", "mean_latency_s",
                              "collided", "dropped", "superseded", "tdma_bound_s", "within_bound", "frame_s"});
     std::ostringstream md;
@@ -258,7 +258,7 @@ class TdmaVsCsmaExperiment : public Experiment {
                            {"duration_s", c_.duration},
                            {"runs", c_.runs}};
     ExperimentResult result;
-    fitting::CsvTable distribution({"protocol", "agents", "outage_s", "fraction_longer"});
+    common::CsvTable distribution({"protocol", "agents", "outage_s", "fraction_longer"});
     for (const Row& r : rows)
       for (std::size_t g = 0; g < r.longer.size(); ++g)
         distribution.add_row({static_cast<double>(r.protocol), static_cast<double>(r.agents), outage_grid()[g], r.longer[g]});

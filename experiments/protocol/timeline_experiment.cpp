@@ -6,15 +6,15 @@
 #include <cmath>
 #include <sstream>
 
-#include "mast/experiments/consensus_tracking/consensus_config.hpp"
 #include "mast/experiments/protocol/protocol_config.hpp"
 #include "mast/experiments/protocol/protocol_kinds.hpp"
+#include "mast/common/text.hpp"
 
 namespace mast::experiments {
 namespace {
 
 namespace dp = dynamics::protocol;
-using consensus::fixed;
+using common::fixed;
 
 struct TimelineConfig {
   int agents = 6, first_frame = 50, frames = 9;
@@ -40,7 +40,7 @@ class TimelineExperiment : public Experiment {
     const long f0 = c_.first_frame, f1 = c_.first_frame + c_.frames;
     protocol::advance_static(p, p.frame_start(f1) + 1e-3, pos, p.frame_length());
     // Rows of the figure: 0-3 the resync phase, 4.. nodes 1..n (as Fig. 6.7's y-axis).
-    fitting::CsvTable table({"row", "node", "kind", "frame", "t_s", "t_in_frame_s", "slot_error_s", "in_slot"});
+    common::CsvTable table({"row", "node", "kind", "frame", "t_s", "t_in_frame_s", "slot_error_s", "in_slot"});
     const double t0 = p.frame_start(f0), T = p.frame_length();
     long data = 0, outside = 0;
     double worst = 0;

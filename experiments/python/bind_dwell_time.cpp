@@ -11,7 +11,7 @@
 
 namespace py = pybind11;
 
-namespace mast::python {
+namespace mast::experiments::python {
 namespace {
 
 py::object certify(const py::sequence& modes, const std::vector<std::string>& names, bool lyapunov, bool lmi,
@@ -82,4 +82,4 @@ lmi_max_dimension states. Raises ValueError for a malformed family (the message 
 must be faster), and the Laplacian eigenvalue mu that fails first.)");
 }
 
-}  // namespace mast::python
+}  // namespace mast::experiments::python

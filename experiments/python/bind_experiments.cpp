@@ -6,6 +6,7 @@
 #include <pybind11/stl/filesystem.h>
 
 #include "mast/experiments/config/config_error.hpp"
+#include "mast/experiments/registry/shipped_kinds.hpp"
 #include "mast/experiments/runner/list_configs.hpp"
 #include "mast/experiments/runner/run_config.hpp"
 #include "mast/solvers/nlp/solver.hpp"
@@ -17,11 +18,11 @@ namespace py = pybind11;
 namespace ex = mast::experiments;
 namespace fs = std::filesystem;
 
-namespace mast::python {
+namespace mast::experiments::python {
 namespace {
 
 py::dict run_text(const std::string& text, const std::string& source) {
-  ex::LoadedConfig loaded = ex::load_config_text(text, source);
+  ex::LoadedConfig loaded = ex::load_config_text(ex::shipped_experiment_kinds(), text, source);
   const nlohmann::json inputs = loaded.experiment->inputs();
   ex::ExperimentResult r;
   {
@@ -44,7 +45,7 @@ py::dict run_text(const std::string& text, const std::string& source) {
 }
 
 py::object run_file(const fs::path& config, const fs::path& out_dir, bool plot) {
-  ex::LoadedConfig loaded = ex::load_config(config);
+  ex::LoadedConfig loaded = ex::load_config(ex::shipped_experiment_kinds(), config);
   ex::RunOptions options;
   options.out = out_dir;
   options.plot = plot;
@@ -62,7 +63,7 @@ py::object run_file(const fs::path& config, const fs::path& out_dir, bool plot) 
 py::list shipped() {
   py::list out;
   const fs::path dir = ex::experiments_dir();
-  for (const auto& c : ex::shipped_configs(dir)) {
+  for (const auto& c : ex::shipped_configs(ex::shipped_experiment_kinds(), dir)) {
     py::dict d;
     d["file"] = (dir.parent_path() / c.file).string();
     d["kind"] = c.kind;
@@ -85,8 +86,8 @@ folder written under 'out'. Raises ValueError for a bad config (file:line:column
         "The shipped experiment configs: a list of dicts with file (absolute path), kind, description.");
   m.def("experiments_dir", [] { return ex::experiments_dir().string(); },
         "The folder of the shipped configs, plot scripts and data (MAST_EXPERIMENTS_DIR overrides).");
-  m.def("solver_names", &nlp::solver_names, "The NLP back-ends: 'ipopt', 'nlopt-slsqp', ...");
+  m.def("solver_names", &solvers::solver_names, "The NLP back-ends: 'ipopt', 'nlopt-slsqp', ...");
   m.attr("__version__") = MAST_VERSION_STRING;
 }
 
-}  // namespace mast::python
+}  // namespace mast::experiments::python

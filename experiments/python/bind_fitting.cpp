@@ -16,7 +16,7 @@
 
 namespace py = pybind11;
 
-namespace mast::python {
+namespace mast::experiments::python {
 namespace {
 
 std::vector<double> as_vector(const py::handle& obj, const std::string& what) {
@@ -137,4 +137,4 @@ leader_length_m) or 'songdo' (drone CSV; options road_section, fps_hz, road_widt
 Raises ValueError naming the file and line of malformed input.)");
 }
 
-}  // namespace mast::python
+}  // namespace mast::experiments::python

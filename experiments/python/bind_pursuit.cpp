@@ -9,7 +9,7 @@
 
 namespace py = pybind11;
 
-namespace mast::python {
+namespace mast::experiments::python {
 namespace {
 
 solvers::PursuitLink link_of(double follower, double parent) {
@@ -101,4 +101,4 @@ Returns the links (follower, parent, worst_case_time_s, first_arc_s, first_sign,
 upper_bound_s, critical_follower, certified_lower_bound_s and exact (T* = T_bar proven).)");
 }
 
-}  // namespace mast::python
+}  // namespace mast::experiments::python

@@ -13,7 +13,7 @@
 
 namespace py = pybind11;
 
-namespace mast::python {
+namespace mast::experiments::python {
 namespace {
 
 using Flat = py::array_t<double, py::array::c_style | py::array::forcecast>;
@@ -116,15 +116,15 @@ py::dict transfer_loop_seconds(const Flat& x0, const Flat& v0, const Flat& xf, c
 }
 
 problems::CollocationScheme scheme_named(const std::string& name) {
-  if (name == "trapezoidal") return problems::CollocationScheme::Trapezoidal;
-  if (name == "hermite-simpson") return problems::CollocationScheme::HermiteSimpson;
+  if (name == "trapezoidal") return problems::CollocationScheme::trapezoidal;
+  if (name == "hermite-simpson") return problems::CollocationScheme::hermite_simpson;
   throw py::value_error("scheme '" + name + "': must be 'trapezoidal' or 'hermite-simpson'");
 }
 
 py::dict min_time(double x0, double v0, double xf, double vf, double accel_max, int nodes,
                   const std::string& scheme, const std::string& solver, double tolerance, int max_iterations) {
   const problems::CollocationGrid grid{nodes, scheme_named(scheme)};
-  nlp::SolverOptions options;
+  solvers::SolverOptions options;
   options.tolerance = tolerance;
   options.max_iterations = max_iterations;
   problems::CollocationTransfer r;
@@ -167,4 +167,4 @@ switch_time_s, first_sign and the collocation points t_s, x_m, v_mps, u_mps2. A 
 reported in 'status', not raised; bad input raises ValueError.)");
 }
 
-}  // namespace mast::python
+}  // namespace mast::experiments::python

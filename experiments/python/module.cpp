@@ -7,13 +7,13 @@
 
 namespace py = pybind11;
 
-namespace mast::python {
+namespace mast::experiments::python {
 void bind_time_optimal(py::module_& m);
 void bind_pursuit(py::module_& m);
 void bind_dwell_time(py::module_& m);
 void bind_fitting(py::module_& m);
 void bind_experiments(py::module_& m);
-}  // namespace mast::python
+}  // namespace mast::experiments::python
 
 PYBIND11_MODULE(_core, m) {
   m.doc() = "mast: min-max time pursuit, consensus, dwell-time certificates and lane-less traffic";
@@ -24,9 +24,9 @@ PYBIND11_MODULE(_core, m) {
       PyErr_SetString(PyExc_ValueError, e.what());
     }
   });
-  mast::python::bind_time_optimal(m);
-  mast::python::bind_pursuit(m);
-  mast::python::bind_dwell_time(m);
-  mast::python::bind_fitting(m);
-  mast::python::bind_experiments(m);
+  mast::experiments::python::bind_time_optimal(m);
+  mast::experiments::python::bind_pursuit(m);
+  mast::experiments::python::bind_dwell_time(m);
+  mast::experiments::python::bind_fitting(m);
+  mast::experiments::python::bind_experiments(m);
 }

@@ -1,10 +1,13 @@
 #include "python_convert.hpp"
 
+#include <pybind11/stl.h>
+
 #include <stdexcept>
+#include "mast/common/text.hpp"
 
 namespace py = pybind11;
 
-namespace mast::python {
+namespace mast::experiments::python {
 
 py::array_t<double> to_numpy(const Eigen::VectorXd& v) {
   py::array_t<double> out(v.size());
@@ -26,9 +29,9 @@ py::array_t<double> to_numpy(const Eigen::MatrixXd& m) {
   return out;
 }
 
-py::dict result_dict(const nlp::Result& r) {
+py::dict result_dict(const solvers::Result& r) {
   py::dict d;
-  d["status"] = std::string(nlp::to_string(r.status));
+  d["status"] = std::string(solvers::to_string(r.status));
   d["success"] = r.success();
   d["solver"] = r.solver;
   d["solver_code"] = r.solver_code;
@@ -55,9 +58,12 @@ py::dict profile_dict(const solvers::TransferProfile& p) {
   return out;
 }
 
-py::dict table_dict(const fitting::CsvTable& table) {
+py::dict table_dict(const common::CsvTable& table) {
   py::dict d;
-  for (const auto& name : table.columns()) d[py::str(name)] = to_numpy(table.column(name));
+  for (const auto& name : table.columns()) {
+    if (table.is_text(name)) d[py::str(name)] = py::cast(table.text_column(name));  // a list of str
+    else d[py::str(name)] = to_numpy(table.column(name));
+  }
   return d;
 }
 
@@ -65,9 +71,9 @@ Eigen::MatrixXd square_matrix(const py::handle& obj, const std::string& what) {
   const auto a = py::array_t<double, py::array::c_style | py::array::forcecast>::ensure(obj);
   if (!a) throw py::value_error(what + ": not convertible to a float array");
   if (a.ndim() != 2 || a.shape(0) != a.shape(1) || a.shape(0) == 0) {
-    std::string shape = "(";
-    for (py::ssize_t i = 0; i < a.ndim(); ++i) shape += (i ? ", " : "") + std::to_string(a.shape(i));
-    throw py::value_error(what + ": shape " + shape + (a.ndim() == 1 ? ",)" : ")") +
+    std::vector<std::string> dims;
+    for (py::ssize_t i = 0; i < a.ndim(); ++i) dims.push_back(std::to_string(a.shape(i)));
+    throw py::value_error(what + ": shape (" + common::join(dims) + (a.ndim() == 1 ? ",)" : ")") +
                           " is not a non-empty square matrix");
   }
   const auto r = a.unchecked<2>();
@@ -77,4 +83,4 @@ Eigen::MatrixXd square_matrix(const py::handle& obj, const std::string& what) {
   return m;
 }
 
-}  // namespace mast::python
+}  // namespace mast::experiments::python

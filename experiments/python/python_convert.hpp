@@ -9,11 +9,11 @@
 #include <string>
 #include <vector>
 
-#include "mast/fitting/data/csv_table.hpp"
+#include "mast/common/csv_table.hpp"
 #include "mast/solvers/closed_form/time_optimal_transfer.hpp"
 #include "mast/solvers/nlp/result.hpp"
 
-namespace mast::python {
+namespace mast::experiments::python {
 
 pybind11::array_t<double> to_numpy(const Eigen::VectorXd& v);
 pybind11::array_t<double> to_numpy(const std::vector<double>& v);
@@ -21,15 +21,15 @@ pybind11::array_t<double> to_numpy(const Eigen::MatrixXd& m);
 
 /// Keys status, success, solver, solver_code, solver_message, message, x, f, max_violation,
 /// worst_constraint, iterations, evaluations, wall_time_s.
-pybind11::dict result_dict(const nlp::Result& r);
+pybind11::dict result_dict(const solvers::Result& r);
 
 /// duration_s, switch_time_s, first_sign, first_arc_s, second_arc_s, peak_velocity_mps.
 pybind11::dict profile_dict(const solvers::TransferProfile& p);
 
 /// {column name: float64 array}.
-pybind11::dict table_dict(const fitting::CsvTable& table);
+pybind11::dict table_dict(const common::CsvTable& table);
 
 /// A square float64 matrix from any array-like, or ValueError naming `what` and the shape.
 Eigen::MatrixXd square_matrix(const pybind11::handle& obj, const std::string& what);
 
-}  // namespace mast::python
+}  // namespace mast::experiments::python

@@ -2,7 +2,7 @@
 
 namespace py = pybind11;
 
-namespace mast::python {
+namespace mast::experiments::python {
 
 py::object to_python(const nlohmann::json& j) {
   switch (j.type()) {
@@ -26,4 +26,4 @@ py::object to_python(const nlohmann::json& j) {
   }
 }
 
-}  // namespace mast::python
+}  // namespace mast::experiments::python

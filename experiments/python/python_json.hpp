@@ -6,8 +6,8 @@
 
 #include <nlohmann/json.hpp>
 
-namespace mast::python {
+namespace mast::experiments::python {
 
 pybind11::object to_python(const nlohmann::json& j);
 
-}  // namespace mast::python
+}  // namespace mast::experiments::python

@@ -45,10 +45,10 @@ class ApproximationExperiment : public Experiment {
     const auto params = dynamics::quadrotor_by_name(s_.vehicle);
     const dynamics::QuadrotorModel model(params);
     const double k_eff = params.gravity;  // m/s^2 per rad, first order
-    fitting::CsvTable series({"manoeuvre", "angle_limit_deg", "t_s", "x_quadrotor_m",
+    common::CsvTable series({"manoeuvre", "angle_limit_deg", "t_s", "x_quadrotor_m",
                               "x_double_integrator_m", "difference_m", "pitch_cmd_rad", "pitch_rad",
                               "altitude_m"});
-    fitting::CsvTable summary({"manoeuvre", "angle_limit_deg", "max_abs_difference_m",
+    common::CsvTable summary({"manoeuvre", "angle_limit_deg", "max_abs_difference_m",
                                "rms_difference_m", "final_abs_difference_m",
                                "max_difference_over_distance", "max_altitude_drop_m"});
     std::ostringstream md;

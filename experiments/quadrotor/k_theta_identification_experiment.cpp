@@ -37,10 +37,11 @@ class KThetaIdentification : public Experiment {
   }
 
   ExperimentResult run() const override {
-    fitting::CsvTable estimates({"seed", "axis", "k_theta_mps2_per_rad", "stderr_mps2_per_rad",
+    common::CsvTable estimates({"seed", "axis", "k_theta_mps2_per_rad", "stderr_mps2_per_rad",
                                  "lag_s", "lag_stderr_s", "rmse_m", "true_k_theta_mps2_per_rad",
-                                 "z_score", "covered_2sigma", "solved"});
-    fitting::CsvTable first_log({"t", "x", "y", "pitch_cmd", "roll_cmd"});
+                                 "z_score", "covered_2sigma", "solved"},
+                                {"axis"});
+    common::CsvTable first_log({"t", "x", "y", "pitch_cmd", "roll_cmd"});
     std::ostringstream md;
     md << "| seed | axis | k_theta (m/s^2/rad) | stderr | lag (s) | RMSE (m) | z = (k - true) / stderr |\n"
        << "|---|---|---|---|---|---|---|\n";
@@ -68,8 +69,8 @@ class KThetaIdentification : public Experiment {
         sum_stderr += e.k_theta_stderr;
         sum_rmse += e.rmse;
         worst_rel = std::max(worst_rel, std::abs(e.k_theta / true_k - 1));
-        estimates.add_row({double(seed), double(axis), e.k_theta, e.k_theta_stderr, e.lag,
-                           e.lag_stderr, e.rmse, true_k, z, in ? 1.0 : 0.0, e.success() ? 1.0 : 0.0});
+        estimates.add_cells({double(seed), std::string(axis == 0 ? "x" : "y"), e.k_theta, e.k_theta_stderr, e.lag,
+                             e.lag_stderr, e.rmse, true_k, z, in ? 1.0 : 0.0, e.success() ? 1.0 : 0.0});
         md << "| " << seed << " | " << (axis == 0 ? "x" : "y") << " | " << e.k_theta << " | "
            << e.k_theta_stderr << " | " << e.lag << " | " << e.rmse << " | " << z << " |\n";
       }

@@ -37,9 +37,9 @@ class TuningExperiment : public Experiment {
   ExperimentResult run() const override {
     const auto p = dynamics::quadrotor_by_name(s_.vehicle);
     const double k_ref = p.gravity * std::tan(s_.angle_limit) / s_.angle_limit;
-    fitting::CsvTable history({"start_error", "axis", "trial", "k_theta_mps2_per_rad", "switches", "verdict"});
-    fitting::CsvTable verification({"start_error", "point", "x0_m", "y0_m", "switches_x", "switches_y", "reached"});
-    fitting::CsvTable wrong({"relative_error", "k_theta_mps2_per_rad", "switches_x", "overshoot_m", "reached"});
+    common::CsvTable history({"start_error", "axis", "trial", "k_theta_mps2_per_rad", "switches", "verdict"});
+    common::CsvTable verification({"start_error", "point", "x0_m", "y0_m", "switches_x", "switches_y", "reached"});
+    common::CsvTable wrong({"relative_error", "k_theta_mps2_per_rad", "switches_x", "overshoot_m", "reached"});
     std::ostringstream md;
     md << "| start error | axis | tuned k_theta (m/s^2/rad) | one-switch interval | trials | NLP estimate +- 2 sigma |\n"
        << "|---|---|---|---|---|---|\n";

@@ -83,10 +83,10 @@ class SamplingLimit : public Experiment {
   }
 
   ExperimentResult run() const override {
-    fitting::CsvTable table({"sampling_time_ms", "handoff_time_s", "consensus_time_s",
+    common::CsvTable table({"sampling_time_ms", "handoff_time_s", "consensus_time_s",
                              "thesis_consensus_time_s", "rms_deviation_m", "overshoot_m",
                              "max_pitch_deg", "failed"});
-    fitting::CsvTable series({"sampling_time_ms", "t_s", "z_m"});
+    common::CsvTable series({"sampling_time_ms", "t_s", "z_m"});
     std::ostringstream md;
     md << "| T_s (ms) | consensus time (s) | thesis t-bar (s) | RMS deviation from " << s_.sampling_times[0] * 1e3
        << " ms (m) | overshoot (m) | tracking |\n|---|---|---|---|---|---|\n";

@@ -10,13 +10,13 @@
 #include <vector>
 
 #include "mast/experiments/config/config_table.hpp"
-#include "mast/fitting/data/csv_table.hpp"
+#include "mast/common/csv_table.hpp"
 
 namespace mast::experiments {
 
 struct NamedTable {
   std::string file;  // e.g. "trajectories.csv"
-  fitting::CsvTable table;
+  common::CsvTable table;
 };
 
 struct ExperimentResult {
@@ -43,7 +43,9 @@ struct ExperimentKind {
   std::string plot_script;  // file under experiments/plot/, empty when the kind draws nothing
 };
 
-/// Every registered kind, in a stable order.
-const std::vector<ExperimentKind>& experiment_kinds();
+/// The kinds a config's experiment.kind may name. The harness takes them as an argument and
+/// never lists them itself: the front door (experiments/registry/, used by the command line and
+/// the Python module) passes the shipped ones, and a library user may pass their own besides.
+using ExperimentKinds = std::vector<ExperimentKind>;
 
 }  // namespace mast::experiments

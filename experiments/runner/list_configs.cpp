@@ -8,7 +8,7 @@
 namespace mast::experiments {
 namespace fs = std::filesystem;
 
-std::vector<ShippedConfig> shipped_configs(const fs::path& dir) {
+std::vector<ShippedConfig> shipped_configs(const ExperimentKinds& kinds, const fs::path& dir) {
   std::vector<ShippedConfig> out;
   if (!fs::is_directory(dir)) return out;
   for (const auto& entry : fs::recursive_directory_iterator(dir)) {
@@ -21,7 +21,7 @@ std::vector<ShippedConfig> shipped_configs(const fs::path& dir) {
         c.kind = "sweep";
         c.description = spec.description;
       } else {
-        LoadedConfig loaded = load_config(entry.path());
+        LoadedConfig loaded = load_config(kinds, entry.path());
         c.kind = loaded.kind->name;
         c.description = loaded.description;
       }

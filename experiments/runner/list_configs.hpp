@@ -4,6 +4,8 @@
 #include <string>
 #include <vector>
 
+#include "mast/experiments/runner/experiment.hpp"
+
 namespace mast::experiments {
 
 struct ShippedConfig {
@@ -14,6 +16,6 @@ struct ShippedConfig {
 
 /// Every *.toml under `dir`, sorted by path; configs that fail to load are listed with the error.
 /// Sweep files (*sweep*.toml) are listed with kind "sweep".
-std::vector<ShippedConfig> shipped_configs(const std::filesystem::path& dir);
+std::vector<ShippedConfig> shipped_configs(const ExperimentKinds& kinds, const std::filesystem::path& dir);
 
 }  // namespace mast::experiments

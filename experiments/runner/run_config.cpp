@@ -9,22 +9,23 @@
 #include "mast/experiments/results/output_directory.hpp"
 #include "mast/experiments/results/provenance.hpp"
 #include "mast/experiments/sweep/toml_override.hpp"
+#include "mast/common/assert.hpp"
 
 namespace mast::experiments {
 namespace fs = std::filesystem;
 namespace {
 
-std::vector<std::string> kind_names() {
+std::vector<std::string> kind_names(const ExperimentKinds& kinds) {
   std::vector<std::string> names;
-  for (const auto& k : experiment_kinds()) names.push_back(k.name);
+  for (const auto& k : kinds) names.push_back(k.name);
   return names;
 }
 
-const ExperimentKind& kind_named(const std::string& name) {
-  for (const auto& k : experiment_kinds()) {
+const ExperimentKind& kind_named(const ExperimentKinds& kinds, const std::string& name) {
+  for (const auto& k : kinds) {
     if (k.name == name) return k;
   }
-  throw std::logic_error("unregistered experiment kind " + name);
+  MAST_UNREACHABLE("unregistered experiment kind " + name);
 }
 
 std::string shell_quote(const std::string& s) {
@@ -65,19 +66,20 @@ fs::path experiments_dir() {
   return fs::canonical(dir);  // in the build tree, the source folder the link points at
 }
 
-LoadedConfig load_config(const fs::path& file, const std::vector<std::pair<std::string, nlohmann::json>>& overrides) {
+LoadedConfig load_config(const ExperimentKinds& kinds, const fs::path& file,
+                         const std::vector<std::pair<std::string, nlohmann::json>>& overrides) {
   const auto text = read_file(file);
   if (!text) throw InputError(file.string() + ": cannot open config file");
-  return load_config_text(overrides.empty() ? *text : override_toml(*text, file.string(), overrides), file);
+  return load_config_text(kinds, overrides.empty() ? *text : override_toml(*text, file.string(), overrides), file);
 }
 
-LoadedConfig load_config_text(const std::string& text, const fs::path& file) {
+LoadedConfig load_config_text(const ExperimentKinds& kinds, const std::string& text, const fs::path& file) {
   LoadedConfig loaded;
   loaded.file = file;
   loaded.text = text;
   ConfigTable root = ConfigTable::parse(loaded.text, file.string());  // hash and copy match what ran
   const ConfigTable head = root.table("experiment");
-  loaded.kind = &kind_named(head.choice("kind", kind_names()));
+  loaded.kind = &kind_named(kinds, head.choice("kind", kind_names(kinds)));
   loaded.description = head.string_or("description", loaded.kind->description);
   loaded.seed = static_cast<std::uint64_t>(head.integer_or("seed", 0, Range::non_negative()));
   loaded.experiment = loaded.kind->parse(root);

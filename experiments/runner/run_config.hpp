@@ -10,6 +10,7 @@
 
 namespace mast::experiments {
 
+/// A loaded config; `kind` points into the ExperimentKinds it was loaded with.
 struct LoadedConfig {
   std::filesystem::path file;
   std::string text;
@@ -22,10 +23,12 @@ struct LoadedConfig {
 /// Parses and validates everything (unknown keys included); throws InputError. `overrides`
 /// replace keys first (`mast run --set`; key syntax and errors of override_toml), and the
 /// loaded text, which the results keep, is the overridden one.
-LoadedConfig load_config(const std::filesystem::path& file,
+/// `kinds` are the kinds experiment.kind may name.
+LoadedConfig load_config(const ExperimentKinds& kinds, const std::filesystem::path& file,
                          const std::vector<std::pair<std::string, nlohmann::json>>& overrides = {});
 /// The same for config text that stands for `file` (a sweep point's generated config).
-LoadedConfig load_config_text(const std::string& text, const std::filesystem::path& file);
+LoadedConfig load_config_text(const ExperimentKinds& kinds, const std::string& text,
+                              const std::filesystem::path& file);
 
 struct RunOptions {
   std::filesystem::path out;  // empty: results/<config stem>

@@ -28,7 +28,7 @@ struct Entry {
   double seconds = 0;
 };
 
-void run_entry(Entry& e, const fs::path& root, const SuiteOptions& o) {
+void run_entry(const ExperimentKinds& kinds, Entry& e, const fs::path& root, const SuiteOptions& o) {
   const auto t0 = std::chrono::steady_clock::now();
   const fs::path file = root.parent_path() / e.config.file, out = o.out / e.folder;
   try {
@@ -37,12 +37,12 @@ void run_entry(Entry& e, const fs::path& root, const SuiteOptions& o) {
       so.out = out;
       so.progress = false;
       SweepCommunicator one;
-      const SweepOutcome r = run_sweep(load_sweep(file), so, one);
+      const SweepOutcome r = run_sweep(kinds, load_sweep(file), so, one);
       if (o.plot) draw_sweep_figure(out);
       e.success = r.failed == 0;
       e.status = std::to_string(r.points) + " points, " + std::to_string(r.failed) + " failed";
     } else {
-      LoadedConfig loaded = load_config(file);
+      LoadedConfig loaded = load_config(kinds, file);
       RunOptions ro;
       ro.out = out;
       ro.plot = o.plot;
@@ -97,9 +97,9 @@ void describe(std::ostream& md, const Entry& e, const fs::path& out) {
 
 void draw_sweep_figure(const fs::path& sweep_out) { draw_figures("sweep.py", sweep_out); }
 
-SuiteOutcome run_suite(const fs::path& experiments, const SuiteOptions& o) {
+SuiteOutcome run_suite(const ExperimentKinds& kinds, const fs::path& experiments, const SuiteOptions& o) {
   std::vector<Entry> entries;
-  for (const auto& c : shipped_configs(experiments)) {
+  for (const auto& c : shipped_configs(kinds, experiments)) {
     bool wanted = o.only.empty();
     for (const auto& s : o.only) wanted = wanted || c.file.generic_string().find(s) != std::string::npos;
     if (!wanted) continue;
@@ -113,11 +113,14 @@ SuiteOutcome run_suite(const fs::path& experiments, const SuiteOptions& o) {
   std::mutex print;
   auto worker = [&] {
     for (std::size_t k; (k = next++) < entries.size();) {
-      run_entry(entries[k], experiments, o);
+      run_entry(kinds, entries[k], experiments, o);
+      const Entry& e = entries[k];
+      if (e.success && o.quiet) continue;
       std::lock_guard lock(print);
-      std::cout << (entries[k].success ? "ok" : "FAILED") << ": " << entries[k].config.file.generic_string() << " ("
-                << entries[k].status << ", " << static_cast<int>(entries[k].seconds * 10 + 0.5) / 10.0 << " s)\n"
-                << std::flush;
+      std::ostream& os = e.success ? std::cout : std::cerr;
+      os << (e.success ? "ok" : "FAILED") << ": " << e.config.file.generic_string() << " (" << e.status << ", "
+         << static_cast<int>(e.seconds * 10 + 0.5) / 10.0 << " s)\n"
+         << std::flush;
     }
   };
   std::vector<std::thread> pool;

@@ -7,12 +7,15 @@
 #include <string>
 #include <vector>
 
+#include "mast/experiments/runner/experiment.hpp"
+
 namespace mast::experiments {
 
 struct SuiteOptions {
   std::filesystem::path out = "results";
   int threads = 1;          // configs run at once
   bool plot = true;
+  bool quiet = false;       // no "ok" line per config (failures still go to stderr)
   std::vector<std::string> only;  // substrings of config paths; empty: all
 };
 
@@ -23,7 +26,8 @@ struct SuiteOutcome {
 
 /// Runs the configs of `experiments` (experiments_dir() by default) into out/<folder>/<name>/
 /// and writes out/index.md. A failed config is reported and does not stop the others.
-SuiteOutcome run_suite(const std::filesystem::path& experiments, const SuiteOptions& options);
+SuiteOutcome run_suite(const ExperimentKinds& kinds, const std::filesystem::path& experiments,
+                       const SuiteOptions& options);
 
 /// Draws experiments/plot/sweep.py into a sweep's output folder (sweep.png).
 void draw_sweep_figure(const std::filesystem::path& sweep_out);

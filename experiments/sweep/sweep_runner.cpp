@@ -1,5 +1,6 @@
 #include "mast/experiments/sweep/sweep_runner.hpp"
 
+#include <algorithm>
 #include <atomic>
 #include <chrono>
 #include <cmath>
@@ -15,7 +16,7 @@
 #include "mast/experiments/results/provenance.hpp"
 #include "mast/experiments/runner/run_config.hpp"
 #include "mast/experiments/sweep/toml_override.hpp"
-#include "mast/fitting/data/csv_table.hpp"
+#include "mast/common/csv_table.hpp"
 
 namespace mast::experiments {
 namespace fs = std::filesystem;
@@ -76,11 +77,11 @@ class Progress {
   double last_ = -1;
 };
 
-void run_point(const SweepSpec& spec, const SweepPoint& point, long i, const SweepRunOptions& o) {
+void run_point(const ExperimentKinds& kinds, const SweepSpec& spec, const SweepPoint& point, long i, const SweepRunOptions& o) {
   const PointPaths p = paths_of(o.out, i);
   try {
     const std::string text = override_toml(spec.base_text, spec.base.string(), point);
-    LoadedConfig loaded = load_config_text(text, point_config_file(spec, i));
+    LoadedConfig loaded = load_config_text(kinds, text, point_config_file(spec, i));
     RunOptions ro;
     ro.out = p.ok;
     ro.plot = o.plot;
@@ -135,12 +136,12 @@ json record_of(const SweepSpec& spec, const SweepPoint& point, long i, const fs:
   return r;
 }
 
-double as_number(const json& v, const std::vector<json>& choices) {
+// A cell of sweep.csv: numbers and booleans (0/1) in numeric columns, strings (a choice of
+// solver, a graph's name) in text columns; a missing value is NaN or empty text.
+common::CsvTable::Cell cell(const json& v, bool text) {
+  if (text) return v.is_string() ? v.get<std::string>() : v.is_null() ? std::string() : v.dump();
   if (v.is_number()) return v.get<double>();
   if (v.is_boolean()) return v.get<bool>() ? 1.0 : 0.0;
-  if (v.is_string())  // a choice: its index among the parameter's choices
-    for (std::size_t k = 0; k < choices.size(); ++k)
-      if (choices[k] == v) return static_cast<double>(k);
   return NAN;
 }
 
@@ -149,7 +150,22 @@ void write_table(const SweepSpec& spec, const std::vector<json>& records, const 
   for (const auto& q : spec.parameters) cols.push_back(q.key);
   cols.push_back("success");
   for (const auto& k : spec.outputs) cols.push_back(k);
-  fitting::CsvTable table(cols);
+  // A column is text when any of its values is a string.
+  std::vector<std::string> texts;
+  for (const auto& q : spec.parameters)
+    for (const auto& v : q.values)
+      if (v.is_string()) {
+        texts.push_back(q.key);
+        break;
+      }
+  for (const auto& k : spec.outputs)
+    for (const auto& r : records)
+      if (r.contains("outputs") && r["outputs"][k].is_string()) {
+        texts.push_back(k);
+        break;
+      }
+  const auto is_text = [&](const std::string& c) { return std::find(texts.begin(), texts.end(), c) != texts.end(); };
+  common::CsvTable table(cols, texts);
   std::ostringstream md;
   md << "| point |";
   for (std::size_t c = 1; c < cols.size(); ++c) md << " " << cols[c] << " |";
@@ -157,21 +173,21 @@ void write_table(const SweepSpec& spec, const std::vector<json>& records, const 
   for (std::size_t c = 0; c <= cols.size(); ++c) md << "---|";
   md << "\n";
   for (const auto& r : records) {
-    std::vector<double> row = {r["point"].get<double>()};
+    std::vector<common::CsvTable::Cell> row = {r["point"].get<double>()};
     md << "| " << point_name(r["point"].get<long>()) << " |";
     for (const auto& q : spec.parameters) {
-      row.push_back(as_number(r["parameters"][q.key], q.values));
+      row.push_back(cell(r["parameters"][q.key], is_text(q.key)));
       md << " " << r["parameters"][q.key].dump() << " |";
     }
     row.push_back(r["success"].get<bool>() ? 1.0 : 0.0);
     md << " " << (r["success"].get<bool>() ? "yes" : "no") << " |";
     for (const auto& k : spec.outputs) {
       const json v = r.contains("outputs") ? r["outputs"][k] : json();
-      row.push_back(as_number(v, {}));
+      row.push_back(cell(v, is_text(k)));
       md << " " << (v.is_null() ? "-" : v.dump()) << " |";
     }
     md << " " << r["status"].get<std::string>() << " |\n";
-    table.add_row(row);
+    table.add_cells(row);
   }
   write_file_atomically(out / "sweep.csv", table.to_csv());
   write_file_atomically(out / "sweep.md", md.str());
@@ -184,11 +200,12 @@ void write_table(const SweepSpec& spec, const std::vector<json>& records, const 
 
 }  // namespace
 
-SweepOutcome run_sweep(const SweepSpec& spec, const SweepRunOptions& o, SweepCommunicator& comm) {
+SweepOutcome run_sweep(const ExperimentKinds& kinds, const SweepSpec& spec, const SweepRunOptions& o,
+                       SweepCommunicator& comm) {
   const auto points = spec.points();
   const long n = static_cast<long>(points.size());
   // The first point's config must load: a wrong key or type fails the whole sweep up front.
-  load_config_text(override_toml(spec.base_text, spec.base.string(), points.front()), point_config_file(spec, 0));
+  load_config_text(kinds, override_toml(spec.base_text, spec.base.string(), points.front()), point_config_file(spec, 0));
   if (comm.rank() == 0) {
     fs::create_directories(o.out / "points");
     for (const auto& e : fs::directory_iterator(o.out / "points"))  // a killed run's staging
@@ -209,7 +226,7 @@ SweepOutcome run_sweep(const SweepSpec& spec, const SweepRunOptions& o, SweepCom
   std::atomic<std::size_t> next{0};
   auto worker = [&] {
     for (std::size_t k; (k = next++) < mine.size();) {
-      run_point(spec, points[static_cast<std::size_t>(mine[k])], mine[k], o);
+      run_point(kinds, spec, points[static_cast<std::size_t>(mine[k])], mine[k], o);
       progress.tick();
     }
   };

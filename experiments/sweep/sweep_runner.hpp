@@ -10,6 +10,7 @@
 #include <string>
 #include <vector>
 
+#include "mast/experiments/runner/experiment.hpp"
 #include "mast/experiments/sweep/sweep_spec.hpp"
 
 namespace mast::experiments {
@@ -40,7 +41,8 @@ struct SweepOutcome {
 /// Checks the first point's config (a bad key fails the sweep before anything runs, as
 /// InputError), runs this rank's share, and on rank 0 writes the table. Throws InputError for
 /// an unusable sweep, std::runtime_error when the output folder cannot be written.
-SweepOutcome run_sweep(const SweepSpec& spec, const SweepRunOptions& options, SweepCommunicator& comm);
+SweepOutcome run_sweep(const ExperimentKinds& kinds, const SweepSpec& spec, const SweepRunOptions& options,
+                       SweepCommunicator& comm);
 
 /// "p000042"
 std::string point_name(long index);

@@ -63,9 +63,9 @@ class GridExperiment : public Experiment {
 
   ExperimentResult run() const override {
     const auto a_plant = s_.accel(s_.k_theta_plant), a_law = s_.accel(s_.k_theta_law);
-    fitting::CsvTable grid({"ring", "index", "x0_m", "y0_m", "switches_x", "switches_y", "time_x_s",
+    common::CsvTable grid({"ring", "index", "x0_m", "y0_m", "switches_x", "switches_y", "time_x_s",
                             "time_y_s", "time_s", "closed_form_time_s", "final_error_m", "reached"});
-    fitting::CsvTable traj({"ring", "index", "t_s", "x_m", "vx_mps", "ux_mps2", "y_m", "vy_mps", "uy_mps2"});
+    common::CsvTable traj({"ring", "index", "t_s", "x_m", "vx_mps", "ux_mps2", "y_m", "vy_mps", "uy_mps2"});
     ExperimentResult result;
     nlohmann::json points = nlohmann::json::array();
     std::ostringstream md;
@@ -117,7 +117,7 @@ class GridExperiment : public Experiment {
            << problems::to_string(rx.ending) << " / " << problems::to_string(ry.ending) << " |\n";
       }
     }
-    fitting::CsvTable curve({"v_mps", "x_law_m", "x_plant_m", "y_law_m", "y_plant_m"});
+    common::CsvTable curve({"v_mps", "x_law_m", "x_plant_m", "y_law_m", "y_plant_m"});
     const double vmax = 1.1 * std::max(max_speed, 1e-3);
     for (int j = 0; j <= 200; ++j) {
       const double v = -vmax + 2 * vmax * j / 200.0;

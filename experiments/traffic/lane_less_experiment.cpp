@@ -13,18 +13,18 @@
 
 #include "mast/experiments/results/certificate_json.hpp"
 #include "mast/experiments/consensus/mode_family_config.hpp"
-#include "mast/experiments/consensus_tracking/consensus_config.hpp"
 #include "mast/experiments/traffic/traffic_config.hpp"
 #include "mast/experiments/traffic/traffic_kinds.hpp"
 #include "mast/problems/dwell_time/dwell_time_certificate.hpp"
 #include "mast/problems/dwell_time/mode_family.hpp"
+#include "mast/common/text.hpp"
+#include "mast/experiments/results/json_number.hpp"
 
 namespace mast::experiments {
 namespace {
 
 namespace tr = dynamics::traffic;
-using consensus::fixed;
-using consensus::number_or_null;
+using common::fixed;
 
 struct Setup {
   traffic::TrafficConfig config;
@@ -58,7 +58,7 @@ class LaneLessExperiment : public Experiment {
     const int n = scene.size();
 
     // Trajectories with the layer of the graph in force at each sample.
-    fitting::CsvTable traj({"t_s", "vehicle", "x_m", "y_m", "vx_mps", "vy_mps", "modelled",
+    common::CsvTable traj({"t_s", "vehicle", "x_m", "y_m", "vx_mps", "vy_mps", "modelled",
                             "layer_y", "graph", "leader_y_m"});
     std::size_t gi = 0;
     for (const auto& sample : trace.samples) {
@@ -73,7 +73,7 @@ class LaneLessExperiment : public Experiment {
     }
     // Edges of every graph interval: kind 0 = Y, 1 = left, 2 = right; from -1/-2/-3 as in
     // influence_graphs.hpp.
-    fitting::CsvTable edges({"graph", "start_s", "to", "from", "kind", "weight"});
+    common::CsvTable edges({"graph", "start_s", "to", "from", "kind", "weight"});
     for (std::size_t k = 0; k < trace.graphs.size(); ++k) {
       const auto& g = trace.graphs[k];
       for (int i = 0; i < n; ++i) {
@@ -86,7 +86,7 @@ class LaneLessExperiment : public Experiment {
         }
       }
     }
-    fitting::CsvTable switches({"t_s", "vehicles_changed"});
+    common::CsvTable switches({"t_s", "vehicles_changed"});
     nlohmann::json sw = nlohmann::json::array();
     for (const auto& r : trace.switches) {
       switches.add_row({r.t, static_cast<double>(r.changed.size())});

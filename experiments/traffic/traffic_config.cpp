@@ -4,7 +4,7 @@
 #include <limits>
 #include <sstream>
 
-#include "mast/experiments/consensus_tracking/consensus_config.hpp"
+#include "mast/experiments/results/json_number.hpp"
 
 namespace mast::experiments::traffic {
 
@@ -109,8 +109,7 @@ TrafficConfig read_traffic_config(const ConfigTable& root) {
 }
 
 nlohmann::json TrafficConfig::inputs() const {
-  using consensus::number_or_null;
-  const auto& o = options;
+    const auto& o = options;
   nlohmann::json vehicles = nlohmann::json::array();
   for (const auto& v : scene.vehicles)
     vehicles.push_back({{"x_m", v.x}, {"y_m", v.y}, {"vx_mps", v.vx}, {"vy_mps", v.vy},

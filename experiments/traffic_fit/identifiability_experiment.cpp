@@ -45,7 +45,8 @@ class IdentifiabilityExperiment : public Experiment {
     Eigen::VectorXd truth(nf);
     for (Eigen::Index q = 0; q < nf; ++q) truth(q) = all_truth(static_cast<int>(free[static_cast<std::size_t>(q)]));
 
-    fitting::CsvTable table({"seed", "parameter", "truth", "estimate", "stderr", "inside_2sigma", "status"});
+    common::CsvTable table({"seed", "parameter", "truth", "estimate", "stderr", "inside_2sigma", "status"},
+                           {"parameter", "status"});
     Eigen::VectorXd inside = Eigen::VectorXd::Zero(nf), sum_err = Eigen::VectorXd::Zero(nf),
                     sum_se = Eigen::VectorXd::Zero(nf), sum_sq = Eigen::VectorXd::Zero(nf);
     int solved = 0, failed = 0;
@@ -64,8 +65,9 @@ class IdentifiabilityExperiment : public Experiment {
       for (Eigen::Index q = 0; q < nf; ++q) {
         const double est = e.estimate(q), se = e.stderrs(q);
         const bool in = ok && std::abs(est - truth(q)) <= 2 * se;
-        table.add_row({static_cast<double>(noise.seed), static_cast<double>(q), truth(q), est, se, in ? 1.0 : 0.0,
-                       ok ? 0.0 : 1.0});
+        table.add_cells({static_cast<double>(noise.seed),
+                         std::string(problems::kTrafficParameterNames[static_cast<std::size_t>(free[static_cast<std::size_t>(q)])]),
+                         truth(q), est, se, in ? 1.0 : 0.0, std::string(ok ? "ok" : "failed")});
         if (!ok) continue;
         inside(q) += in ? 1 : 0;
         sum_err(q) += est - truth(q);
@@ -111,10 +113,7 @@ class IdentifiabilityExperiment : public Experiment {
     md << "\nAll parameters together: " << std::fixed << std::setprecision(3) << coverage << " of the 2-sigma intervals hold the truth; "
        << solved << " of " << s_.seeds << " fits solved.\n";
     result.tables = {{"estimates.csv", table}};
-    std::vector<std::string> names;
-    for (auto p : free) names.push_back(problems::kTrafficParameterNames[static_cast<std::size_t>(p)]);
-    result.texts = {{"report.md", md.str()},
-                    {"plot_parameters.json", nlohmann::json{{"parameters", names}}.dump(2) + "\n"}};
+    result.texts = {{"report.md", md.str()}};
     result.success = failed == 0;
     result.status = failed == 0 ? "ok" : std::to_string(failed) + " fits failed";
     return result;

@@ -8,6 +8,7 @@
 #include "mast/fitting/traffic_data/fcdata_reader.hpp"
 #include "mast/fitting/traffic_data/songdo_reader.hpp"
 #include "mast/solvers/nlp/solver.hpp"
+#include "mast/common/text.hpp"
 
 namespace mast::experiments::traffic_fit {
 
@@ -141,11 +142,9 @@ TrafficFitConfig read_traffic_fit_config(const ConfigTable& root, const std::str
   c.compare_solver = fit.string_or("compare_solver", "nlopt-bobyqa");
   for (const auto& [key, name] : {std::pair{"solver", c.solver}, std::pair{"compare_solver", c.compare_solver}}) {
     if (name.empty() && std::string(key) == "compare_solver") continue;
-    const auto known = nlp::solver_names();
+    const auto known = solvers::solver_names();
     if (std::find(known.begin(), known.end(), name) == known.end()) {
-      std::string list;
-      for (const auto& k : known) list += (list.empty() ? "" : ", ") + k;
-      fit.fail(key, "is not a solver (known: " + list + ")");
+      fit.fail(key, "is not a solver (known: " + common::join(known) + ")");
     }
   }
   c.starts = static_cast<int>(fit.integer_or("starts", 1, Range::between(1, 1000)));

@@ -13,14 +13,14 @@
 #include "mast/experiments/traffic_fit/traffic_fit_kinds.hpp"
 #include "mast/fitting/traffic/fit_lane_less.hpp"
 #include "mast/fitting/traffic/idm_fit.hpp"
+#include "mast/common/text.hpp"
+#include "mast/experiments/results/json_number.hpp"
 
 namespace mast::experiments {
 namespace {
 
 namespace tf = traffic_fit;
 using problems::IdentificationCase;
-
-nlohmann::json number_or_null(double v) { return std::isfinite(v) ? nlohmann::json(v) : nlohmann::json(); }
 
 nlohmann::json axis_json(const fitting::AxisErrors& a) {
   return {{"rmsc_m", a.rmsc}, {"avg_abs_m", a.avg_abs}, {"max_abs_m", a.max_abs}, {"rms_m", a.rms}};
@@ -134,7 +134,7 @@ class TrafficFitExperiment : public Experiment {
     auto& out = result.outputs;
     out["estimate"] = est;
     out["correlation"] = corr;
-    out["status"] = std::string(nlp::to_string(e.solve.status));
+    out["status"] = std::string(solvers::to_string(e.solve.status));
     out["solver"] = c_.solver;
     out["evaluations"] = e.evaluations;
     out["starts"] = e.starts_run;
@@ -153,7 +153,7 @@ class TrafficFitExperiment : public Experiment {
       nlohmann::json dest = nlohmann::json::object();
       for (std::size_t q = 0; q < d.free.size(); ++q)
         dest[problems::kTrafficParameterNames[static_cast<std::size_t>(d.free[q])]] = d.estimate(static_cast<Eigen::Index>(q));
-      out["compare_solver"] = {{"solver", c_.compare_solver}, {"status", std::string(nlp::to_string(d.solve.status))},
+      out["compare_solver"] = {{"solver", c_.compare_solver}, {"status", std::string(solvers::to_string(d.solve.status))},
                                {"evaluations", d.evaluations}, {"estimate", dest},
                                {"cost", d.solve.f}, {"cost_main", e.solve.f}};
     }
@@ -169,7 +169,7 @@ class TrafficFitExperiment : public Experiment {
       io.solver = c_.solver;
       idm = fitting::calibrate_idm(followers, io);
       idm_ok = idm.success();
-      out["idm"] = {{"status", std::string(nlp::to_string(idm.solve.status))},
+      out["idm"] = {{"status", std::string(solvers::to_string(idm.solve.status))},
                     {"v0_mps", idm.parameters.v0}, {"T_s", idm.parameters.T}, {"s0_m", idm.parameters.s0},
                     {"a_mps2", idm.parameters.a}, {"b_mps2", idm.parameters.b},
                     {"stderr", {{"v0_mps", number_or_null(idm.stderrs(0))}, {"T_s", number_or_null(idm.stderrs(1))},
@@ -205,10 +205,12 @@ class TrafficFitExperiment : public Experiment {
     }
 
     // Summary per role, tables per window.
-    fitting::CsvTable series({"window", "role", "t_s", "vehicle", "x_obs_m", "y_obs_m", "x_model_m",
-                              "y_model_m", "x_cv_m", "y_cv_m", "y_idm_m"});
-    fitting::CsvTable rms({"window", "role", "t_s", "rms_x_model_m", "rms_y_model_m", "rms_x_cv_m",
-                           "rms_y_cv_m", "rms_y_idm_m"});
+    common::CsvTable series({"window", "role", "t_s", "vehicle", "x_obs_m", "y_obs_m", "x_model_m",
+                             "y_model_m", "x_cv_m", "y_cv_m", "y_idm_m"},
+                            {"role"});
+    common::CsvTable rms({"window", "role", "t_s", "rms_x_model_m", "rms_y_model_m", "rms_x_cv_m",
+                          "rms_y_cv_m", "rms_y_idm_m"},
+                         {"role"});
     std::ostringstream md;
     md << "# Lane-less model identification: " << c_.source << "\n\n";
     md << "| window | role | model X RMS (m) | model Y RMS (m) | CV X RMS (m) | CV Y RMS (m) | IDM Y RMS (m) "
@@ -223,25 +225,20 @@ class TrafficFitExperiment : public Experiment {
         const double t = k * c.step;
         for (std::size_t v = 0; v < c.modelled.size(); ++v) {
           const auto vi = static_cast<Eigen::Index>(v);
-          series.add_row({static_cast<double>(w), w < calib.size() ? 0.0 : 1.0, t,
+          series.add_cells({static_cast<double>(w), std::string(w < calib.size() ? "calibration" : "validation"), t,
                           static_cast<double>(wc.data_id[static_cast<std::size_t>(c.modelled[v])]),
                           c.observed_x(k, vi), c.observed_y(k, vi), r.prediction.x(k, vi), r.prediction.y(k, vi),
                           s(4 * vi) + s(4 * vi + 2) * t, s(4 * vi + 1) + s(4 * vi + 3) * t,
                           r.idm_done ? r.idm_y(k, vi) : std::nan("")});
         }
         if (k > 0)
-          rms.add_row({static_cast<double>(w), w < calib.size() ? 0.0 : 1.0, t,
+          rms.add_cells({static_cast<double>(w), std::string(w < calib.size() ? "calibration" : "validation"), t,
                        r.model.x.rms_t[static_cast<std::size_t>(k - 1)], r.model.y.rms_t[static_cast<std::size_t>(k - 1)],
                        r.cv.x.rms_t[static_cast<std::size_t>(k - 1)], r.cv.y.rms_t[static_cast<std::size_t>(k - 1)],
                        r.idm_done ? (r.idm_y.row(k) - c.observed_y.row(k)).norm() / std::sqrt(static_cast<double>(c.modelled.size()))
                                   : std::nan("")});
       }
-      auto fmt = [](double v) {
-        std::ostringstream o;
-        o.precision(3);
-        if (std::isfinite(v)) o << std::fixed << v; else o << "-";
-        return o.str();
-      };
+      auto fmt = [](double v) { return std::isfinite(v) ? common::fixed(v, 3) : std::string("-"); };
       md << "| " << r.name << " | " << r.role << " | " << fmt(r.model.x.rms) << " | " << fmt(r.model.y.rms) << " | "
          << fmt(r.cv.x.rms) << " | " << fmt(r.cv.y.rms) << " | " << (r.idm_done ? fmt(r.idm.rms_position) : "-")
          << " | " << fmt(r.model.gap_relative) << " | " << fmt(r.cv.gap_relative) << " | "

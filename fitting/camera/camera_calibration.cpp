@@ -11,17 +11,11 @@
 #include <sstream>
 #include <stdexcept>
 #include <utility>
+#include "mast/common/text.hpp"
 
 namespace mast::fitting {
 
 namespace {
-
-std::string num(double v) {
-  std::ostringstream s;
-  s.precision(10);
-  s << v;
-  return s.str();
-}
 
 [[noreturn]] void fail(const std::string& message) { throw std::invalid_argument(message); }
 
@@ -30,7 +24,7 @@ std::string num(double v) {
 Polynomial::Polynomial(double centre, double scale, Eigen::VectorXd coefficients)
     : centre_(centre), scale_(scale), coefficients_(std::move(coefficients)) {
   if (!std::isfinite(centre) || !std::isfinite(scale) || scale <= 0)
-    fail("Polynomial: centre " + num(centre) + " and scale " + num(scale) +
+    fail("Polynomial: centre " + common::shortest(centre) + " and scale " + common::shortest(scale) +
          " must be finite, scale > 0");
 }
 
@@ -69,9 +63,9 @@ Polynomial fit_polynomial(const std::vector<double>& x, const std::vector<double
     fail(head + std::to_string(m) + " abscissae but " + std::to_string(y.size()) + " values");
   for (std::size_t i = 0; i < m; ++i) {
     if (!std::isfinite(x[i]))
-      fail(head + "marker " + std::to_string(i) + " has a non-finite abscissa " + num(x[i]) + tail);
+      fail(head + "marker " + std::to_string(i) + " has a non-finite abscissa " + common::shortest(x[i]) + tail);
     if (!std::isfinite(y[i]))
-      fail(head + "marker " + std::to_string(i) + " has a non-finite value " + num(y[i]) + tail);
+      fail(head + "marker " + std::to_string(i) + " has a non-finite value " + common::shortest(y[i]) + tail);
   }
   const std::size_t n = static_cast<std::size_t>(degree) + 1;
   if (m < n)
@@ -123,7 +117,7 @@ namespace {
 
 void check_positive(double v, const std::string& name) {
   if (!std::isfinite(v) || v <= 0)
-    fail("camera calibration: " + name + " = " + num(v) + " must be finite and > 0");
+    fail("camera calibration: " + name + " = " + common::shortest(v) + " must be finite and > 0");
 }
 
 void check_markers(const DividerMarkers& d, Divider which, const CalibrationSpec& spec) {
@@ -134,8 +128,8 @@ void check_markers(const DividerMarkers& d, Divider which, const CalibrationSpec
   for (std::size_t i = 0; i < d.u_c.size(); ++i)
     if (!std::isfinite(d.u_c[i]) || !std::isfinite(d.v_c[i]) || !std::isfinite(d.u_l[i]))
       fail(name + ": marker " + std::to_string(i) + " of " + std::to_string(d.u_c.size()) +
-           " is not finite (u^C " + num(d.u_c[i]) + ", v^C " + num(d.v_c[i]) + ", u^L " +
-           num(d.u_l[i]) + "; " + std::to_string(d.u_c.size()) + " markers, degree " +
+           " is not finite (u^C " + common::shortest(d.u_c[i]) + ", v^C " + common::shortest(d.v_c[i]) + ", u^L " +
+           common::shortest(d.u_l[i]) + "; " + std::to_string(d.u_c.size()) + " markers, degree " +
            std::to_string(spec.degree) + ", divider_degree " + std::to_string(spec.divider_degree) +
            ")");
 }
@@ -145,20 +139,20 @@ void check_markers(const DividerMarkers& d, Divider which, const CalibrationSpec
 CalibrationResult calibrate_camera(const DividerMarkers& d1, const DividerMarkers& d2,
                                    const CalibrationSpec& spec) {
   if (!std::isfinite(spec.local.d1_px))
-    fail("camera calibration: d_1^L = " + num(spec.local.d1_px) + " must be finite");
+    fail("camera calibration: d_1^L = " + common::shortest(spec.local.d1_px) + " must be finite");
   check_positive(spec.local.d2_px, "d_2^L (road width in {L}, px)");
   check_positive(spec.metres.width_m, "w_act (m)");
   check_positive(spec.metres.width_px, "w_img (px)");
   check_positive(spec.metres.length_m, "l_act (m)");
   check_positive(spec.metres.length_px, "l_img (px)");
   if (!std::isfinite(spec.metres.along_origin_px))
-    fail("camera calibration: along_origin_px = " + num(spec.metres.along_origin_px) +
+    fail("camera calibration: along_origin_px = " + common::shortest(spec.metres.along_origin_px) +
          " must be finite");
   if (!(spec.outside_tolerance_px >= 0) || !std::isfinite(spec.outside_tolerance_px))
-    fail("camera calibration: outside_tolerance_px = " + num(spec.outside_tolerance_px) +
+    fail("camera calibration: outside_tolerance_px = " + common::shortest(spec.outside_tolerance_px) +
          " must be finite and >= 0");
   if (!(spec.extrapolation_fraction >= 0))
-    fail("camera calibration: extrapolation_fraction = " + num(spec.extrapolation_fraction) +
+    fail("camera calibration: extrapolation_fraction = " + common::shortest(spec.extrapolation_fraction) +
          " must be >= 0");
   check_markers(d1, Divider::d1, spec);
   check_markers(d2, Divider::d2, spec);
@@ -190,22 +184,22 @@ CalibrationResult calibrate_camera(const DividerMarkers& d1, const DividerMarker
   gap /= count;
   if (!(std::abs(gap) > 1e-9))
     fail("camera calibration: the divider curves D_1 and D_2 coincide in {C} (mean gap " +
-         num(gap) + " px), so d_1^C + d_2^C = 0");
+         common::shortest(gap) + " px), so d_1^C + d_2^C = 0");
   r.orientation = gap > 0 ? 1.0 : -1.0;
   return r;
 }
 
 LocalCoordinates CalibrationResult::to_local(double u_c, double v_c) const {
-  const std::string where = "vehicle at (u^C, v^C) = (" + num(u_c) + ", " + num(v_c) + ")";
+  const std::string where = "vehicle at (u^C, v^C) = (" + common::shortest(u_c) + ", " + common::shortest(v_c) + ")";
   if (!std::isfinite(u_c) || !std::isfinite(v_c)) fail(where + ": pixel is not finite");
   for (int k = 0; k < 2; ++k) {
     const double span = u_max[k] - u_min[k];
     const double margin = spec.extrapolation_fraction * span;
     if (u_c < u_min[k] - margin || u_c > u_max[k] + margin)
       fail(where + ": u^C is outside the markers of divider " +
-           divider_name(k == 0 ? Divider::d1 : Divider::d2) + " [" + num(u_min[k]) + ", " +
-           num(u_max[k]) + "] by more than " + num(margin) + " px (extrapolation_fraction " +
-           num(spec.extrapolation_fraction) + ")");
+           divider_name(k == 0 ? Divider::d1 : Divider::d2) + " [" + common::shortest(u_min[k]) + ", " +
+           common::shortest(u_max[k]) + "] by more than " + common::shortest(margin) + " px (extrapolation_fraction " +
+           common::shortest(spec.extrapolation_fraction) + ")");
   }
   LocalCoordinates out;
   const double q1u = q1(u_c), q2u = q2(u_c);
@@ -214,14 +208,14 @@ LocalCoordinates CalibrationResult::to_local(double u_c, double v_c) const {
   const double sum = out.d1_c + out.d2_c;
   // Zero up to rounding counts as zero: the interpolation would divide by noise.
   if (!(sum > 1e-9 * (1 + std::abs(q1u) + std::abs(q2u))))
-    fail(where + ": d_1^C + d_2^C = " + num(sum) +
+    fail(where + ": d_1^C + d_2^C = " + common::shortest(sum) +
          " px <= 0, the divider curves D_1 and D_2 meet or cross at this u^C");
   if (out.d1_c < -spec.outside_tolerance_px)
-    fail(where + ": lies beyond divider D_1 (d_1^C = " + num(out.d1_c) + " px, tolerance " +
-         num(spec.outside_tolerance_px) + " px)");
+    fail(where + ": lies beyond divider D_1 (d_1^C = " + common::shortest(out.d1_c) + " px, tolerance " +
+         common::shortest(spec.outside_tolerance_px) + " px)");
   if (out.d2_c < -spec.outside_tolerance_px)
-    fail(where + ": lies beyond divider D_2 (d_2^C = " + num(out.d2_c) + " px, tolerance " +
-         num(spec.outside_tolerance_px) + " px)");
+    fail(where + ": lies beyond divider D_2 (d_2^C = " + common::shortest(out.d2_c) + " px, tolerance " +
+         common::shortest(spec.outside_tolerance_px) + " px)");
   const Eigen::Vector2d l =
       interpolate_local<double>(out.d1_c, out.d2_c, p1(u_c), p2(u_c), spec.local);
   out.u_l = l[0];
@@ -237,9 +231,9 @@ Eigen::Vector2d CalibrationResult::to_road(double u_c, double v_c) const {
 ShakeSpread propagate_shake(const CalibrationResult& cal, double u_c, double v_c,
                             const ShakeSpec& spec) {
   if (!std::isfinite(spec.sigma_u_px) || spec.sigma_u_px < 0)
-    fail("camera shake: sigma_u_px = " + num(spec.sigma_u_px) + " must be finite and >= 0");
+    fail("camera shake: sigma_u_px = " + common::shortest(spec.sigma_u_px) + " must be finite and >= 0");
   if (!std::isfinite(spec.sigma_v_px) || spec.sigma_v_px < 0)
-    fail("camera shake: sigma_v_px = " + num(spec.sigma_v_px) + " must be finite and >= 0");
+    fail("camera shake: sigma_v_px = " + common::shortest(spec.sigma_v_px) + " must be finite and >= 0");
   if (spec.samples < 2)
     fail("camera shake: samples = " + std::to_string(spec.samples) + " must be >= 2");
   const Eigen::Vector2d centre = cal.to_road(u_c, v_c);  // checks the pixel

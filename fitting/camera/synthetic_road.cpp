@@ -7,21 +7,15 @@
 #include <sstream>
 #include <stdexcept>
 #include <string>
+#include "mast/common/text.hpp"
 
 namespace mast::fitting {
 
 namespace {
 
-std::string num(double v) {
-  std::ostringstream s;
-  s.precision(10);
-  s << v;
-  return s.str();
-}
-
 void check_positive(double v, const char* name) {
   if (!std::isfinite(v) || v <= 0)
-    throw std::invalid_argument(std::string("synthetic road: ") + name + " = " + num(v) +
+    throw std::invalid_argument(std::string("synthetic road: ") + name + " = " + common::shortest(v) +
                                 " must be finite and > 0");
 }
 
@@ -36,7 +30,7 @@ Eigen::Vector2d RoadCamera::project(double x, double y, double road_width_m) con
   const Eigen::Vector3d d = Eigen::Vector3d(x, y, 0.0) - position;
   const double zc = d.dot(forward);
   if (!(zc > 1e-6))
-    throw std::invalid_argument("synthetic road: road point (" + num(x) + ", " + num(y) +
+    throw std::invalid_argument("synthetic road: road point (" + common::shortest(x) + ", " + common::shortest(y) +
                                 ") m is behind the camera");
   const double xn = d.dot(right) / zc, yn = d.dot(down) / zc;
   const double r2 = xn * xn + yn * yn;
@@ -59,7 +53,7 @@ SyntheticRoad make_synthetic_road(const SyntheticRoadSpec& spec) {
   check_positive(spec.marker_spacing_m, "marker_spacing_m");
   check_positive(spec.satellite_m_per_px, "satellite_m_per_px");
   if (!std::isfinite(spec.marker_noise_px) || spec.marker_noise_px < 0)
-    throw std::invalid_argument("synthetic road: marker_noise_px = " + num(spec.marker_noise_px) +
+    throw std::invalid_argument("synthetic road: marker_noise_px = " + common::shortest(spec.marker_noise_px) +
                                 " must be finite and >= 0");
   SyntheticRoad road;
   road.spec = spec;
@@ -99,8 +93,8 @@ double divider_y_at_u(const SyntheticRoad& road, double x_div, double u_c) {
   const double flo = road.camera_pixel(x_div, lo)[0] - u_c;
   const double fhi = road.camera_pixel(x_div, hi)[0] - u_c;
   if (flo * fhi > 0)
-    throw std::invalid_argument("exact_curve_to_road: u^C = " + num(u_c) +
-                                " is not on the divider at x = " + num(x_div) + " m");
+    throw std::invalid_argument("exact_curve_to_road: u^C = " + common::shortest(u_c) +
+                                " is not on the divider at x = " + common::shortest(x_div) + " m");
   const bool rising = fhi > flo;
   for (int it = 0; it < 200; ++it) {
     const double mid = 0.5 * (lo + hi);

@@ -15,7 +15,7 @@
 #include <string>
 #include <vector>
 
-#include "mast/fitting/data/csv_table.hpp"
+#include "mast/common/csv_table.hpp"
 
 namespace mast::fitting {
 
@@ -45,7 +45,7 @@ struct FlightLog {
 /// infinite value or an attitude command beyond kFlightLogMaxAttitude (its line, column and
 /// value), a time not strictly after the previous one (both lines and values), fewer than
 /// kFlightLogMinSamples rows (the last line read).
-FlightLog flight_log_from_table(const CsvTable& table, const std::string& source);
+FlightLog flight_log_from_table(const common::CsvTable& table, const std::string& source);
 
 /// CsvTable::parse (which reports wrong field counts and non-numeric fields by line and
 /// column), then flight_log_from_table.
@@ -57,6 +57,6 @@ FlightLog read_flight_log(const std::filesystem::path& file);
 
 /// The log as a table with the kFlightLogColumns, for CsvTable::to_csv (round-trip exact).
 /// Throws std::invalid_argument if the vectors differ in length.
-CsvTable to_table(const FlightLog& log);
+common::CsvTable to_table(const FlightLog& log);
 
 }  // namespace mast::fitting

@@ -10,13 +10,13 @@
 namespace mast::fitting {
 
 KThetaEstimate fit_k_theta(const problems::KThetaAxisData& data, const std::string& solver,
-                           const nlp::SolverOptions& options) {
+                           const solvers::SolverOptions& options) {
   const problems::KThetaProblem nlp_problem = problems::k_theta_problem(data);
-  const nlp::Problem& problem = nlp_problem.problem;
+  const solvers::Problem& problem = nlp_problem.problem;
   KThetaEstimate e;
   e.rows = static_cast<int>(data.t.size());
-  nlp::SolverOptions opts = options;
-  e.solve = nlp::make_solver(solver, opts)->solve(problem);
+  solvers::SolverOptions opts = options;
+  e.solve = solvers::make_solver(solver, opts)->solve(problem);
   e.parameters = nlp_problem.parameters(
       e.solve.x.size() == problems::kKThetaParameters ? e.solve.x : problem.initial_point());
   e.k_theta = e.parameters(problems::k_theta);

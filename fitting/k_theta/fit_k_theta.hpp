@@ -21,13 +21,13 @@ struct KThetaEstimate {
   int rows = 0;
   Eigen::VectorXd parameters, stderrs;     // all four, in KThetaParameter order
   Eigen::MatrixXd correlation;             // 4 x 4
-  nlp::Result solve;
+  solvers::Result solve;
   bool success() const { return solve.success(); }
 };
 
 /// Throws std::invalid_argument for bad data (see problems::validate); a failed solve is
 /// reported in .solve (status and message), with the standard errors left at 0.
 KThetaEstimate fit_k_theta(const problems::KThetaAxisData& data, const std::string& solver = "ipopt",
-                           const nlp::SolverOptions& options = {});
+                           const solvers::SolverOptions& options = {});
 
 }  // namespace mast::fitting

@@ -10,6 +10,7 @@
 #include <stdexcept>
 
 #include "mast/solvers/nlp/autodiff.hpp"
+#include "mast/common/text.hpp"
 
 namespace mast::fitting {
 namespace {
@@ -127,7 +128,7 @@ WindowCase make_window_case(const TrajectorySet& set, const CaseOptions& o, cons
     traffic::validate_scene(c.scene);
   } catch (const std::invalid_argument& e) {
     fail(std::string("at the window's start: ") + e.what() + " (case ids follow the data ids " +
-         [&] { std::string s; for (int id : out.data_id) s += (s.empty() ? "" : ", ") + std::to_string(id); return s; }() + ")");
+         common::join(out.data_id) + ")");
   }
 
   // Observed scenes on the grid; tracks for the replayed vehicles.
@@ -258,7 +259,7 @@ LaneLessEstimate fit_lane_less(const std::vector<IdentificationCase>& cases,
   LaneLessEstimate e;
   e.free = setup.free;
   std::mt19937_64 rng(options.seed);
-  const auto solver = nlp::make_solver(options.solver, options.solver_options);
+  const auto solver = solvers::make_solver(options.solver, options.solver_options);
   double best = std::numeric_limits<double>::infinity();
   problems::LaneLessIdentificationProblem best_problem;
   for (int s = 0; s < options.starts; ++s) {
@@ -270,7 +271,7 @@ LaneLessEstimate fit_lane_less(const std::vector<IdentificationCase>& cases,
         start(q) = u(rng);
       }
     problems::LaneLessIdentificationProblem p = problems::lane_less_identification_problem(cases, setup, start);
-    nlp::Result r = solver->solve(p.problem);
+    solvers::Result r = solver->solve(p.problem);
     ++e.starts_run;
     e.evaluations += r.evaluations;
     const bool better = r.x.size() == n && (r.success() || !e.solve.success()) &&

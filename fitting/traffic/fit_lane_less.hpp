@@ -82,8 +82,8 @@ PredictionErrors prediction_errors(const problems::IdentificationCase& c, const 
 PredictionErrors constant_velocity_errors(const problems::IdentificationCase& c);
 
 struct LaneLessFitOptions {
-  std::string solver = "ipopt";   // or any name of nlp::solver_names()
-  nlp::SolverOptions solver_options;
+  std::string solver = "ipopt";   // or any name of solvers::solver_names()
+  solvers::SolverOptions solver_options;
   int starts = 1;                 // > 1: more starts, uniform in the bounds of the free parameters
   std::uint64_t seed = 1;
 };
@@ -94,7 +94,7 @@ struct LaneLessEstimate {
   Eigen::VectorXd estimate, stderrs;           // free parameters, in `free` order
   Eigen::MatrixXd correlation;                 // free x free
   Eigen::VectorXd theta;                       // the whole estimated vector
-  nlp::Result solve;                           // the best start's result
+  solvers::Result solve;                           // the best start's result
   int starts_run = 0, evaluations = 0;         // all starts together
   double residual_scale = 0;                   // s of the Gauss-Newton covariance
   std::string message;                         // why standard errors are missing, if they are

@@ -107,9 +107,9 @@ IdmEstimate calibrate_idm(const std::vector<problems::FollowerCase>& cases, cons
   po.objective = o.objective;
   po.simulation = o.simulation;
   problems::IdmProblem ip = problems::idm_problem(cases, po);
-  nlp::SolverOptions so = o.solver_options;
+  solvers::SolverOptions so = o.solver_options;
   so.seed = o.seed;
-  const auto solver = nlp::make_solver(o.solver, so);  // throws for an unknown name
+  const auto solver = solvers::make_solver(o.solver, so);  // throws for an unknown name
 
   IdmEstimate e;
   e.free = ip.free;
@@ -121,7 +121,7 @@ IdmEstimate calibrate_idm(const std::vector<problems::FollowerCase>& cases, cons
     if (s > 0)
       for (int j : ip.free) p(j) = lo(j) + (hi(j) - lo(j)) * uniform01(rng);
     ip.problem.set_initial(problems::IdmProblem::kBlock, ip.variables(p));
-    nlp::Result r = solver->solve(ip.problem);
+    solvers::Result r = solver->solve(ip.problem);
     ++e.starts_run;
     e.total_evaluations += r.evaluations;
     if (r.success()) ++e.starts_succeeded;

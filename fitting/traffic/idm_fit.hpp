@@ -55,7 +55,7 @@ FollowerPrediction idm_prediction(const problems::FollowerCase& c, const problem
                                   const problems::IdmSimulationOptions& simulation = {});
 
 struct IdmFitOptions {
-  std::string solver = "ipopt";   // or any nlp::solver_names() entry, e.g. "nlopt-bobyqa"
+  std::string solver = "ipopt";   // or any solvers::solver_names() entry, e.g. "nlopt-bobyqa"
   std::array<bool, problems::kIdmParameters> free{true, true, true, true, true};
   problems::IdmParameters start;  // start of free parameters, value of fixed ones
   problems::IdmBounds bounds;
@@ -66,7 +66,7 @@ struct IdmFitOptions {
   /// derivative-free and global methods and for local methods on multimodal fits.
   int starts = 1;
   std::uint64_t seed = 1;  // also passed to stochastic NLopt methods
-  nlp::SolverOptions solver_options;
+  solvers::SolverOptions solver_options;
 };
 
 struct IdmEstimate {
@@ -83,7 +83,7 @@ struct IdmEstimate {
   std::vector<TrajectoryErrors> per_case;
   double cost = 0;              // (1/2) sum r^2 of the fitted objective at the estimate
   int residuals = 0;
-  nlp::Result solve;            // of the best start
+  solvers::Result solve;            // of the best start
   int total_evaluations = 0;    // over all starts
   int starts_run = 0;
   int starts_succeeded = 0;

@@ -1,5 +1,4 @@
 #include "mast/fitting/traffic_data/fcdata_reader.hpp"
-#include "mast/fitting/data/source_messages.hpp"
 
 #include <algorithm>
 #include <charconv>
@@ -11,8 +10,15 @@
 #include <stdexcept>
 #include <vector>
 
+#include "mast/common/csv_fields.hpp"
+#include "mast/common/text.hpp"
+
 namespace mast::fitting {
 namespace {
+
+using common::at_line;
+using common::for_each_line;
+using common::shortest;
 
 constexpr const char* kFcdataFields[] = {"t[s]",   "pos[m]", "v[m/s]", "lane",
                                          "gap[m]", "ID",     "leadID", "leadCl"};
@@ -20,20 +26,6 @@ constexpr std::size_t kFcdataFieldCount = 8;
 
 std::string field_name(std::size_t k) {
   return "field " + std::to_string(k + 1) + " '" + kFcdataFields[k] + "'";
-}
-
-std::vector<std::string> split_ws(const std::string& line) {
-  std::vector<std::string> out;
-  std::size_t i = 0;
-  while (i < line.size()) {
-    while (i < line.size() && (line[i] == ' ' || line[i] == '\t' || line[i] == '\r')) ++i;
-    if (i >= line.size()) break;
-    std::size_t j = i;
-    while (j < line.size() && line[j] != ' ' && line[j] != '\t' && line[j] != '\r') ++j;
-    out.push_back(line.substr(i, j - i));
-    i = j;
-  }
-  return out;
 }
 
 int integer_field(double v, const std::string& source, std::size_t line, std::size_t k,
@@ -68,15 +60,9 @@ TrajectorySet parse_fcdata(const std::string& text, const std::string& source,
   bool have_follower = false;
   std::map<int, VehicleTrajectory> leaders;
   int max_lane = 0;
-  std::size_t pos = 0, line_no = 0;
-  while (pos < text.size()) {
-    std::size_t end = text.find('\n', pos);
-    if (end == std::string::npos) end = text.size();
-    const std::string line = text.substr(pos, end - pos);
-    pos = end + 1;
-    ++line_no;
-    const auto fields = split_ws(line);
-    if (fields.empty() || fields.front().front() == '#') continue;
+  for_each_line(text, [&](std::string_view line, std::size_t line_no) {
+    const auto fields = common::split_whitespace(line);
+    if (fields.empty() || fields.front().front() == '#') return;
     if (fields.size() != kFcdataFieldCount) {
       throw std::invalid_argument(at_line(source, line_no) + std::to_string(fields.size()) +
                                   " fields, expected " + std::to_string(kFcdataFieldCount) +
@@ -85,8 +71,7 @@ TrajectorySet parse_fcdata(const std::string& text, const std::string& source,
     double f[kFcdataFieldCount];
     for (std::size_t k = 0; k < kFcdataFieldCount; ++k) {
       const std::string& s = fields[k];
-      const auto res = std::from_chars(s.data(), s.data() + s.size(), f[k]);
-      if (res.ec != std::errc() || res.ptr != s.data() + s.size()) {
+      if (!common::parse_number(s, f[k])) {
         throw std::invalid_argument(at_line(source, line_no) + field_name(k) + ": '" + s +
                                     "' is not a number");
       }
@@ -147,7 +132,7 @@ TrajectorySet parse_fcdata(const std::string& text, const std::string& source,
     leader.x.push_back(x);  // the leader is in the follower's lane by definition
     leader.y.push_back(front + gap + options.leader_length / 2);
     leader.line.push_back(line_no);
-  }
+  });
   if (!have_follower) {
     throw std::invalid_argument(source +
                                 ": no data lines (expected t[s] pos[m] v[m/s] lane "

@@ -1,5 +1,4 @@
 #include "mast/fitting/traffic_data/songdo_reader.hpp"
-#include "mast/fitting/data/source_messages.hpp"
 
 #include <algorithm>
 #include <charconv>
@@ -12,27 +11,15 @@
 #include <stdexcept>
 #include <vector>
 
+#include "mast/common/csv_fields.hpp"
+#include "mast/common/text.hpp"
+
 namespace mast::fitting {
 namespace {
 
-std::string trim(const std::string& s) {
-  const auto b = s.find_first_not_of(" \t\r");
-  if (b == std::string::npos) return {};
-  return s.substr(b, s.find_last_not_of(" \t\r") - b + 1);
-}
-
-// Comma-separated fields, trimmed; the file has no quoted fields (no field holds a comma).
-std::vector<std::string> split_commas(const std::string& line) {
-  std::vector<std::string> out;
-  std::size_t b = 0;
-  while (true) {
-    const std::size_t e = line.find(',', b);
-    out.push_back(trim(line.substr(b, e == std::string::npos ? std::string::npos : e - b)));
-    if (e == std::string::npos) break;
-    b = e + 1;
-  }
-  return out;
-}
+using common::at_line;
+using common::for_each_line;
+using common::shortest;
 
 enum Col { kId, kFrame, kX, kY, kLength, kWidth, kClass, kSection, kNumCols };
 constexpr const char* kColNames[kNumCols] = {"Vehicle_ID",    "Frame_Number",   "Local_X",
@@ -65,9 +52,7 @@ class Fields {
     const std::string& s = text(c);
     if (s.empty()) fail(c, "is empty");
     double v = 0;
-    const auto res = std::from_chars(s.data(), s.data() + s.size(), v);
-    if (res.ec != std::errc() || res.ptr != s.data() + s.size())
-      fail(c, "'" + s + "' is not a number");
+    if (!common::parse_number(s, v)) fail(c, "'" + s + "' is not a number");
     if (!std::isfinite(v)) fail(c, "value " + s + " is not finite");
     return v;
   }
@@ -109,43 +94,18 @@ TrajectorySet parse_songdo(const std::string& text, const std::string& source,
                                 " m must be finite and >= 0");
   }
 
-  std::vector<std::string> header;
-  std::size_t header_line = 0;
+  common::CsvHeader header;
   std::size_t index[kNumCols];
   std::map<int, Vehicle> vehicles;
   std::set<std::string> sections;
-  std::size_t pos = 0, line_no = 0;
-  while (pos < text.size()) {
-    std::size_t end = text.find('\n', pos);
-    if (end == std::string::npos) end = text.size();
-    const std::string line = text.substr(pos, end - pos);
-    pos = end + 1;
-    ++line_no;
-    if (trim(line).empty()) continue;
-    auto fields = split_commas(line);
-    if (header.empty()) {
-      header = fields;
-      header_line = line_no;
-      if (!header.empty() && header.front().rfind("\xEF\xBB\xBF", 0) == 0) {
-        header.front().erase(0, 3);  // UTF-8 byte order mark
-      }
-      for (int c = 0; c < kNumCols; ++c) {
-        const auto it = std::find(header.begin(), header.end(), kColNames[c]);
-        if (it == header.end()) {
-          std::string have, need;
-          for (const auto& h : header) have += (have.empty() ? "" : ", ") + h;
-          for (const char* n : kColNames) need += (need.empty() ? "" : ", ") + std::string(n);
-          throw std::invalid_argument(at_line(source, line_no) + "missing required column '" +
-                                      kColNames[c] + "' (header: " + have + "; required: " + need +
-                                      ")");
-        }
-        if (std::find(it + 1, header.end(), kColNames[c]) != header.end()) {
-          throw std::invalid_argument(at_line(source, line_no) + "column '" + kColNames[c] +
-                                      "' appears twice");
-        }
-        index[c] = static_cast<std::size_t>(it - header.begin());
-      }
-      continue;
+  const std::vector<std::string> required(std::begin(kColNames), std::end(kColNames));
+  for_each_line(text, [&](std::string_view line, std::size_t line_no) {
+    if (common::is_blank(line)) return;
+    auto fields = common::split_csv(line, source, line_no);
+    if (header.line() == 0) {
+      header = common::CsvHeader(std::move(fields), source, line_no);
+      for (int c = 0; c < kNumCols; ++c) index[c] = header.require(kColNames[c], required);
+      return;
     }
     if (fields.size() != header.size()) {
       throw std::invalid_argument(at_line(source, line_no) + std::to_string(fields.size()) +
@@ -153,7 +113,7 @@ TrajectorySet parse_songdo(const std::string& text, const std::string& source,
     }
     const Fields f(fields, index, source, line_no);
     if (!f.empty(kSection)) sections.insert(f.text(kSection));
-    if (f.text(kSection) != options.road_section) continue;
+    if (f.text(kSection) != options.road_section) return;
     Row row;
     row.id = static_cast<int>(f.integer(kId, std::numeric_limits<int>::min()));
     row.frame = f.integer(kFrame, 0);
@@ -183,8 +143,8 @@ TrajectorySet parse_songdo(const std::string& text, const std::string& source,
       if (v.cls < 0) v.cls = cls;
     }
     v.rows.push_back(row);
-  }
-  if (header.empty()) throw std::invalid_argument(source + ": empty file, expected a header line");
+  });
+  if (header.line() == 0) throw std::invalid_argument(source + ": empty file, expected a header line");
 
   // Vehicles with fewer than 2 samples are dropped before the axis is fitted.
   for (auto it = vehicles.begin(); it != vehicles.end();) {
@@ -194,12 +154,10 @@ TrajectorySet parse_songdo(const std::string& text, const std::string& source,
       ++it;
   }
   if (vehicles.empty()) {
-    std::string have;
-    for (const auto& s : sections) have += (have.empty() ? "" : ", ") + s;
-    throw std::invalid_argument(at_line(source, header_line) +
+    throw std::invalid_argument(at_line(source, header.line()) +
                                 "column 'Road_Section': no vehicle "
                                 "with 2 or more samples in section '" +
-                                options.road_section + "' (sections: " + have + ")");
+                                options.road_section + "' (sections: " + common::join(std::vector<std::string>(sections.begin(), sections.end())) + ")");
   }
 
   // Principal axis of the section's points.

@@ -1,5 +1,4 @@
 #include "mast/fitting/traffic_data/trajectory_set.hpp"
-#include "mast/fitting/data/source_messages.hpp"
 
 #include <algorithm>
 #include <charconv>
@@ -9,19 +8,15 @@
 #include <map>
 #include <sstream>
 #include <stdexcept>
+#include "mast/common/text.hpp"
 
 namespace mast::fitting {
 namespace {
 
 constexpr const char* kOptionalColumns[] = {"vx", "vy", "length", "width", "class"};
 
-// Index of the column called `name`, or npos if absent; a duplicate is an error on the header
-// line. A missing required column is an error listing the header and the required columns.
-std::size_t find_column(const CsvTable& table, const std::string& name, bool required,
-                        const std::string& source) {
-  const std::vector<std::string> need(std::begin(kTrajectoryColumns), std::end(kTrajectoryColumns));
-  return column_index(table, name, source, required ? need : std::vector<std::string>{});
-}
+using common::at_line;
+using common::shortest;
 
 // An integer-valued double in int range, else an error naming line, column and value.
 int integer_value(double v, const std::string& source, std::size_t line, const std::string& name,
@@ -67,24 +62,22 @@ const VehicleTrajectory& TrajectorySet::vehicle(int id) const {
   const auto it = std::lower_bound(vehicles.begin(), vehicles.end(), id,
                                    [](const VehicleTrajectory& v, int i) { return v.id < i; });
   if (it == vehicles.end() || it->id != id) {
-    std::string ids;
-    for (const auto& v : vehicles) ids += (ids.empty() ? "" : ", ") + std::to_string(v.id);
+    std::vector<int> ids;
+    for (const auto& v : vehicles) ids.push_back(v.id);
     throw std::out_of_range("no vehicle " + std::to_string(id) + " in " +
                             (source.empty() ? std::string("trajectory set") : source) +
-                            " (ids: " + ids + ")");
+                            " (ids: " + common::join(ids) + ")");
   }
   return *it;
 }
 
 TrajectorySet parse_trajectories(const std::string& text, const std::string& source) {
-  const CsvTable table = CsvTable::parse(text, source);
+  const common::CsvTable table = common::CsvTable::parse(text, source);
+  table.require_columns(std::vector<std::string>(std::begin(kTrajectoryColumns), std::end(kTrajectoryColumns)), source);
   std::size_t col_req[4];
-  for (std::size_t k = 0; k < 4; ++k) {
-    col_req[k] = find_column(table, kTrajectoryColumns[k], true, source);
-  }
+  for (std::size_t k = 0; k < 4; ++k) col_req[k] = table.find(kTrajectoryColumns[k]);
   std::size_t col_opt[5];
-  for (std::size_t k = 0; k < 5; ++k)
-    col_opt[k] = find_column(table, kOptionalColumns[k], false, source);
+  for (std::size_t k = 0; k < 5; ++k) col_opt[k] = table.find(kOptionalColumns[k]);
   const std::size_t n = table.rows();
   if (n == 0) {
     throw std::invalid_argument(at_line(source, table.header_line()) +
@@ -176,7 +169,7 @@ TrajectorySet read_trajectories(const std::filesystem::path& file) {
   return parse_trajectories(text.str(), file.string());
 }
 
-CsvTable to_table(const TrajectorySet& set) {
+common::CsvTable to_table(const TrajectorySet& set) {
   // vx (vy) is written when every vehicle has it, left out when none has; a mix cannot be
   // written as one numeric column and is an error.
   bool any_vx = false, all_vx = true, any_vy = false, all_vy = true;
@@ -197,7 +190,7 @@ CsvTable to_table(const TrajectorySet& set) {
   if (with_vx) cols.push_back("vx");
   if (with_vy) cols.push_back("vy");
   for (const char* c : {"length", "width", "class"}) cols.push_back(c);
-  CsvTable table(cols);
+  common::CsvTable table(cols);
   std::vector<const VehicleTrajectory*> order;
   for (const auto& v : set.vehicles) order.push_back(&v);
   std::stable_sort(

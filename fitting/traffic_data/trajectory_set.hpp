@@ -14,7 +14,7 @@
 #include <string>
 #include <vector>
 
-#include "mast/fitting/data/csv_table.hpp"
+#include "mast/common/csv_table.hpp"
 
 namespace mast::fitting {
 
@@ -52,7 +52,7 @@ TrajectorySet read_trajectories(const std::filesystem::path& file);
 
 /// The set as a table with the columns id, t, x, y, vx, vy, length, width, class (one row per
 /// sample, vehicles in ascending id); CsvTable::to_csv of it parses back to the same set.
-CsvTable to_table(const TrajectorySet& set);
+common::CsvTable to_table(const TrajectorySet& set);
 
 /// Fills vx, vy where they are empty, by differences of the positions without smoothing:
 /// central differences inside, one-sided at the ends (exact for motion at constant velocity).

@@ -15,9 +15,11 @@
 #include <utility>
 
 #include "mast/dynamics/double_integrator.hpp"
+#include "mast/problems/time_optimal/collocation_layout.hpp"
 #include "mast/problems/time_optimal/min_time_problem.hpp"
 #include "mast/solvers/closed_form/min_max_pursuit.hpp"
 #include "mast/solvers/closed_form/time_optimal_transfer.hpp"
+#include "mast/common/text.hpp"
 
 namespace mast::problems {
 
@@ -25,44 +27,38 @@ namespace {
 
 using Model = dynamics::DoubleIntegrator2D;
 
-std::string fmt(double v) {
-  std::ostringstream o;
-  o << v;
-  return o.str();
-}
-
 [[noreturn]] void fail(const std::string& what) {
   throw std::invalid_argument("euclidean min-max: " + what);
 }
 
 void validate_states(const Eigen::Vector2d& z0, const Eigen::Vector2d& zdot0) {
-  if (!z0.allFinite()) fail("z0 = (" + fmt(z0.x()) + ", " + fmt(z0.y()) + ") m must be finite");
+  if (!z0.allFinite()) fail("z0 = (" + common::shortest(z0.x()) + ", " + common::shortest(z0.y()) + ") m must be finite");
   if (!zdot0.allFinite())
-    fail("zdot0 = (" + fmt(zdot0.x()) + ", " + fmt(zdot0.y()) + ") m/s must be finite");
+    fail("zdot0 = (" + common::shortest(zdot0.x()) + ", " + common::shortest(zdot0.y()) + ") m/s must be finite");
 }
 
 void validate_leader(double beta0) {
   if (!std::isfinite(beta0) || beta0 < 0)
-    fail("leader acceleration bound beta_0 = " + fmt(beta0) +
+    fail("leader acceleration bound beta_0 = " + common::shortest(beta0) +
          " m/s^2 is invalid; it must be finite and >= 0");
 }
 
 /// Half-width of W's bounding box, m/s^2: the extreme of w_x is where the farther corners'
 /// discs meet the axis, (w_x + beta_0)^2 + beta_0^2 = beta^2.
 double residual_half_width(double beta, double beta0, FollowerInputSet set) {
-  return set == FollowerInputSet::Box ? beta - beta0
+  return set == FollowerInputSet::box ? beta - beta0
                                       : std::sqrt(beta * beta - beta0 * beta0) - beta0;
 }
 
 /// Radius of a disc about the origin inside W, m/s^2: guesses are pulled into it.
 double residual_inner_radius(double beta, double beta0, FollowerInputSet set) {
-  return set == FollowerInputSet::Box ? beta - beta0 : beta - std::sqrt(2.0) * beta0;
+  return set == FollowerInputSet::box ? beta - beta0 : beta - std::sqrt(2.0) * beta0;
 }
 
 /// A feasible point for the Disc set from the closed form: each axis runs its own bang-bang
 /// transfer with bound beta/sqrt(2) - beta_0 (that box lies in W) and rests at the origin once
 /// it arrives; the duration is the slower axis's T_box(beta/sqrt(2)).
-void set_inner_box_guess(nlp::Problem& problem, const Eigen::Vector2d& z0,
+void set_inner_box_guess(solvers::Problem& problem, const Eigen::Vector2d& z0,
                          const Eigen::Vector2d& zdot0, double a, const CollocationGrid& grid) {
   solvers::TransferProfile axis[2];
   double T = 0;
@@ -71,27 +67,27 @@ void set_inner_box_guess(nlp::Problem& problem, const Eigen::Vector2d& z0,
     T = std::max(T, axis[i].duration);
   }
   const int points = grid.points();
-  Eigen::VectorXd states(4 * points), inputs(2 * points);
+  CollocationTrajectory guess;
+  guess.duration = std::max(T, 1e-3);
+  guess.states.resize(points, 4);
+  guess.inputs.resize(points, 2);
   for (int p = 0; p < points; ++p) {
     const double t = grid.fraction(p) * T;
     for (int i = 0; i < 2; ++i) {
       const solvers::TransferProfile& f = axis[i];
       const double u1 = f.first_input(a), t1 = std::min(t, f.first_arc);
-      double x = z0[i] + zdot0[i] * t1 + 0.5 * u1 * t1 * t1, v = zdot0[i] + u1 * t1, u = u1;
+      dynamics::AxisMotion<double> m = dynamics::exact_step(z0[i], zdot0[i], u1, t1);
+      double u = u1;
       if (t > f.first_arc) {
-        const double t2 = std::min(t, f.duration) - f.first_arc;
-        x += v * t2 - 0.5 * u1 * t2 * t2;
-        v -= u1 * t2;
+        m = dynamics::exact_step(m.position, m.velocity, -u1, std::min(t, f.duration) - f.first_arc);
         u = t < f.duration ? -u1 : 0.0;
       }
-      states(4 * p + i) = x;
-      states(4 * p + 2 + i) = v;
-      inputs(2 * p + i) = u;
+      guess.states(p, i) = m.position;
+      guess.states(p, 2 + i) = m.velocity;
+      guess.inputs(p, i) = u;
     }
   }
-  problem.set_initial("duration", Eigen::VectorXd::Constant(1, std::max(T, 1e-3)));
-  problem.set_initial("states", states);
-  problem.set_initial("inputs", inputs);
+  set_initial_trajectory(problem, guess);
 }
 
 }  // namespace
@@ -101,8 +97,8 @@ double per_axis_min_max_time(const Eigen::Vector2d& z0, const Eigen::Vector2d& z
   validate_states(z0, zdot0);
   validate_leader(beta0);
   if (!std::isfinite(beta) || !(beta > beta0))
-    fail("per-axis follower bound beta = " + fmt(beta) +
-         " m/s^2 must be finite and > beta_0 = " + fmt(beta0) + " m/s^2");
+    fail("per-axis follower bound beta = " + common::shortest(beta) +
+         " m/s^2 must be finite and > beta_0 = " + common::shortest(beta0) + " m/s^2");
   double t = 0;
   for (int axis = 0; axis < 2; ++axis) {
     // worst_case_capture needs a moving parent; a resting one leaves the plain transfer.
@@ -116,23 +112,23 @@ double per_axis_min_max_time(const Eigen::Vector2d& z0, const Eigen::Vector2d& z
 
 DiscDifferenceConstraint::DiscDifferenceConstraint(std::string inputs, int points, double beta,
                                                    double beta0)
-    : nlp::ConstraintBlock("residual_in_difference", {std::move(inputs)},
-                           Eigen::VectorXd::Constant(4 * points, -nlp::kInf),
+    : solvers::ConstraintBlock("residual_in_difference", {std::move(inputs)},
+                           Eigen::VectorXd::Constant(4 * points, -solvers::kInf),
                            Eigen::VectorXd::Constant(4 * points, beta * beta)),
       points_(points) {
   corners_ << beta0, beta0, -beta0, -beta0,  //
       beta0, -beta0, beta0, -beta0;
 }
 
-void DiscDifferenceConstraint::evaluate(nlp::Blocks x, Eigen::Ref<Eigen::VectorXd> g) const {
+void DiscDifferenceConstraint::evaluate(solvers::Blocks x, Eigen::Ref<Eigen::VectorXd> g) const {
   for (int p = 0; p < points_; ++p) {
     const Eigen::Vector2d w = x[0].segment<2>(2 * p);
     for (int j = 0; j < 4; ++j) g(4 * p + j) = (w - corners_.col(j)).squaredNorm();
   }
 }
 
-std::vector<nlp::Nonzero> DiscDifferenceConstraint::sparsity(int) const {
-  std::vector<nlp::Nonzero> nz;
+std::vector<solvers::Nonzero> DiscDifferenceConstraint::sparsity(int) const {
+  std::vector<solvers::Nonzero> nz;
   nz.reserve(8 * static_cast<std::size_t>(points_));
   for (int p = 0; p < points_; ++p)
     for (int j = 0; j < 4; ++j)
@@ -140,7 +136,7 @@ std::vector<nlp::Nonzero> DiscDifferenceConstraint::sparsity(int) const {
   return nz;
 }
 
-void DiscDifferenceConstraint::jacobian(nlp::Blocks x, int,
+void DiscDifferenceConstraint::jacobian(solvers::Blocks x, int,
                                         Eigen::Ref<Eigen::VectorXd> values) const {
   Eigen::Index v = 0;
   for (int p = 0; p < points_; ++p)
@@ -153,21 +149,21 @@ void validate_euclidean_min_max(const Eigen::Vector2d& z0, const Eigen::Vector2d
                                 const CollocationGrid& grid) {
   validate_states(z0, zdot0);
   validate_leader(beta0);
-  const bool disc = set == FollowerInputSet::Disc;
+  const bool disc = set == FollowerInputSet::disc;
   const double limit = disc ? std::sqrt(2.0) * beta0 : beta0;
   if (!std::isfinite(beta) || !(beta > limit))
-    fail("follower acceleration bound beta = " + fmt(beta) + " m/s^2 must be finite and > " +
-         (disc ? "sqrt(2) beta_0 = " : "beta_0 = ") + fmt(limit) + " m/s^2 (beta_0 = " +
-         fmt(beta0) + " m/s^2): otherwise the residual set W = D(beta) - Q has no interior");
+    fail("follower acceleration bound beta = " + common::shortest(beta) + " m/s^2 must be finite and > " +
+         (disc ? "sqrt(2) beta_0 = " : "beta_0 = ") + common::shortest(limit) + " m/s^2 (beta_0 = " +
+         common::shortest(beta0) + " m/s^2): otherwise the residual set W = D(beta) - Q has no interior");
   if (grid.nodes < 3) fail("grid.nodes = " + std::to_string(grid.nodes) + " must be >= 3");
 }
 
-nlp::Problem euclidean_min_max_problem(const Eigen::Vector2d& z0, const Eigen::Vector2d& zdot0,
+solvers::Problem euclidean_min_max_problem(const Eigen::Vector2d& z0, const Eigen::Vector2d& zdot0,
                                        double beta, double beta0, FollowerInputSet set,
                                        const CollocationGrid& grid, double duration_guess) {
   validate_euclidean_min_max(z0, zdot0, beta, beta0, set, grid);
   if (!std::isfinite(duration_guess) || !(duration_guess > 0))
-    fail("duration_guess = " + fmt(duration_guess) + " s must be finite and > 0");
+    fail("duration_guess = " + common::shortest(duration_guess) + " s must be finite and > 0");
   const double half = residual_half_width(beta, beta0, set);
   const double inner = residual_inner_radius(beta, beta0, set);
   const double T = duration_guess;
@@ -180,32 +176,25 @@ nlp::Problem euclidean_min_max_problem(const Eigen::Vector2d& z0, const Eigen::V
   spec.duration_guess = T;
   spec.duration_max = 100.0 * T + 10.0;
   spec.grid = grid;
-  nlp::Problem problem = min_time_problem<Model>(spec);
+  solvers::Problem problem = min_time_problem<Model>(spec);
 
   // The cubic through (z0, zdot0) and the origin, per axis; its acceleration scaled into the
   // inner disc so the guess is admissible.
   const int points = grid.points();
-  Eigen::VectorXd states(4 * points), inputs(2 * points);
+  CollocationTrajectory guess = cubic_guess(grid, T, z0, zdot0, Eigen::Vector2d::Zero(), Eigen::Vector2d::Zero());
   for (int p = 0; p < points; ++p) {
-    const double s = grid.fraction(p);
-    const double h00 = 2 * s * s * s - 3 * s * s + 1, h10 = s * s * s - 2 * s * s + s;
-    const double d00 = 6 * s * s - 6 * s, d10 = 3 * s * s - 4 * s + 1;
-    const double e00 = 12 * s - 6, e10 = 6 * s - 4;
-    states.segment<2>(4 * p) = h00 * z0 + h10 * T * zdot0;
-    states.segment<2>(4 * p + 2) = d00 * z0 / T + d10 * zdot0;
-    Eigen::Vector2d a = (e00 * z0 + e10 * T * zdot0) / (T * T);
-    if (set == FollowerInputSet::Box) {
+    Eigen::Vector2d a = guess.inputs.row(p).transpose();
+    if (set == FollowerInputSet::box) {
       a = a.cwiseMax(-inner).cwiseMin(inner);
     } else if (a.norm() > inner) {
       a *= inner / a.norm();
     }
-    inputs.segment<2>(2 * p) = a;
+    guess.inputs.row(p) = a.transpose();
   }
-  problem.set_initial("states", states);
-  problem.set_initial("inputs", inputs);
-  if (set == FollowerInputSet::Disc) {
+  set_initial_trajectory(problem, guess);
+  if (set == FollowerInputSet::disc) {
     problem.add_constraint(
-        std::make_shared<DiscDifferenceConstraint>("inputs", points, beta, beta0));
+        std::make_shared<DiscDifferenceConstraint>(CollocationBlocks{}.inputs, points, beta, beta0));
   }
   return problem;
 }
@@ -213,11 +202,11 @@ nlp::Problem euclidean_min_max_problem(const Eigen::Vector2d& z0, const Eigen::V
 EuclideanMinMax euclidean_min_max_time(const Eigen::Vector2d& z0, const Eigen::Vector2d& zdot0,
                                        double beta, double beta0, const CollocationGrid& grid,
                                        FollowerInputSet set, const std::string& solver_name,
-                                       const nlp::SolverOptions& options,
+                                       const solvers::SolverOptions& options,
                                        const std::vector<double>& guess_scales) {
   validate_euclidean_min_max(z0, zdot0, beta, beta0, set, grid);
   if (guess_scales.empty()) fail("guess_scales must not be empty");
-  const auto solver = nlp::make_solver(solver_name, options);
+  const auto solver = solvers::make_solver(solver_name, options);
   // A duration of the right order that knows nothing of the answer, with the bound of the
   // disc inside W.
   const double a = residual_inner_radius(beta, beta0, set);
@@ -225,33 +214,26 @@ EuclideanMinMax euclidean_min_max_time(const Eigen::Vector2d& z0, const Eigen::V
   // For the Disc set, the first start is the feasible inner-box point; then one start per
   // guess scale from the cubic guess. The Box set uses the cubic guesses only (its inner box
   // is W itself, whose closed form is the answer the tests compare with).
-  const bool disc = set == FollowerInputSet::Disc;
+  const bool disc = set == FollowerInputSet::disc;
   const double inner_box = beta / std::sqrt(2.0) - beta0;
   const int first = disc && inner_box > 0 ? -1 : 0;
   EuclideanMinMax best;
   int successes = 0;
   for (int k = first; k < static_cast<int>(guess_scales.size()); ++k) {
     const double guess = base * (k < 0 ? 1.0 : guess_scales[k]);
-    nlp::Problem problem = euclidean_min_max_problem(z0, zdot0, beta, beta0, set, grid, guess);
+    solvers::Problem problem = euclidean_min_max_problem(z0, zdot0, beta, beta0, set, grid, guess);
     if (k < 0) set_inner_box_guess(problem, z0, zdot0, inner_box, grid);
     EuclideanMinMax run;
     run.result = solver->solve(problem);
     const bool ok = run.result.success() && run.result.x.size() == problem.num_variables();
     if (ok) {
-      run.duration = problem.block_value("duration", run.result.x)(0);
-      const Eigen::VectorXd st = problem.block_value("states", run.result.x);
-      const Eigen::VectorXd in = problem.block_value("inputs", run.result.x);
-      const int points = grid.points();
-      run.t.resize(points);
-      run.z.resize(points, 2);
-      run.zdot.resize(points, 2);
-      run.w.resize(points, 2);
-      for (int p = 0; p < points; ++p) {
-        run.t(p) = grid.fraction(p) * run.duration;
-        run.z.row(p) = st.segment<2>(4 * p).transpose();
-        run.zdot.row(p) = st.segment<2>(4 * p + 2).transpose();
-        run.w.row(p) = in.segment<2>(2 * p).transpose();
-      }
+      const CollocationTrajectory solved = read_trajectory(problem, run.result.x, {}, 4, 2);
+      run.duration = solved.duration;
+      run.z = solved.states.leftCols<2>();
+      run.zdot = solved.states.rightCols<2>();
+      run.w = solved.inputs;
+      run.t.resize(grid.points());
+      for (int p = 0; p < grid.points(); ++p) run.t(p) = grid.fraction(p) * run.duration;
     }
     const bool better = ok && (successes == 0 || run.duration < best.duration);
     successes += ok;

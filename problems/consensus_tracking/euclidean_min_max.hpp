@@ -26,7 +26,7 @@
 namespace mast::problems {
 
 /// The follower's input set: the disc ||u|| <= beta, or the box |u_x|, |u_y| <= beta.
-enum class FollowerInputSet { Disc, Box };
+enum class FollowerInputSet { disc, box };
 
 /// The thesis's per-axis min-max capture time of a planar link, in s: max over the axes of
 /// solvers::worst_case_capture with follower bound beta and leader bound beta_0 per axis
@@ -38,14 +38,14 @@ double per_axis_min_max_time(const Eigen::Vector2d& z0, const Eigen::Vector2d& z
 /// Rows ||w_p - c_j||^2 <= beta^2 for every point p and corner c_j = (+-beta_0, +-beta_0) of
 /// the "inputs" block (w_x, w_y per point): w_p + q lies in D(beta) for every leader input q.
 /// Exact Jacobian: 2 (w_p - c_j), two nonzeros per row.
-class DiscDifferenceConstraint final : public nlp::ConstraintBlock {
+class DiscDifferenceConstraint final : public solvers::ConstraintBlock {
  public:
   DiscDifferenceConstraint(std::string inputs, int points, double accel_bound_follower,
                            double accel_bound_leader);
   int expected_size(int) const override { return 2 * points_; }
-  void evaluate(nlp::Blocks x, Eigen::Ref<Eigen::VectorXd> g) const override;
-  std::vector<nlp::Nonzero> sparsity(int k) const override;
-  void jacobian(nlp::Blocks x, int k, Eigen::Ref<Eigen::VectorXd> values) const override;
+  void evaluate(solvers::Blocks x, Eigen::Ref<Eigen::VectorXd> g) const override;
+  std::vector<solvers::Nonzero> sparsity(int k) const override;
+  void jacobian(solvers::Blocks x, int k, Eigen::Ref<Eigen::VectorXd> values) const override;
 
  private:
   int points_;
@@ -64,13 +64,13 @@ void validate_euclidean_min_max(const Eigen::Vector2d& z0, const Eigen::Vector2d
 /// w in W at every point. W's bounding box, |w_x|, |w_y| <= sqrt(beta^2 - beta_0^2) - beta_0
 /// (Disc) or beta - beta_0 (Box), is given as variable bounds. Initial guess: the cubic through
 /// both ends over duration_guess (s), its acceleration pulled into W.
-nlp::Problem euclidean_min_max_problem(const Eigen::Vector2d& z0, const Eigen::Vector2d& zdot0,
+solvers::Problem euclidean_min_max_problem(const Eigen::Vector2d& z0, const Eigen::Vector2d& zdot0,
                                        double accel_bound_follower, double accel_bound_leader,
                                        FollowerInputSet set, const CollocationGrid& grid,
                                        double duration_guess);
 
 struct EuclideanMinMax {
-  nlp::Result result;           // of the returned solve
+  solvers::Result result;           // of the returned solve
   double duration = 0;          // T_E, s
   Eigen::VectorXd t;            // s, at the collocation points
   Eigen::MatrixX2d z, zdot, w;  // m, m/s, m/s^2 per point (rows) and axis (columns)
@@ -87,9 +87,9 @@ struct EuclideanMinMax {
 EuclideanMinMax euclidean_min_max_time(const Eigen::Vector2d& z0, const Eigen::Vector2d& zdot0,
                                        double accel_bound_follower, double accel_bound_leader,
                                        const CollocationGrid& grid,
-                                       FollowerInputSet set = FollowerInputSet::Disc,
+                                       FollowerInputSet set = FollowerInputSet::disc,
                                        const std::string& solver = "ipopt",
-                                       const nlp::SolverOptions& options = {},
+                                       const solvers::SolverOptions& options = {},
                                        const std::vector<double>& guess_scales = {1.0});
 
 }  // namespace mast::problems

@@ -1,4 +1,5 @@
 #include "mast/problems/consensus_tracking/exact_tree_simulation.hpp"
+#include "mast/dynamics/double_integrator.hpp"
 
 #include <algorithm>
 #include <cmath>
@@ -135,12 +136,13 @@ ExactTreeRun simulate_tree_exact(const PursuitTree& tree, const std::vector<Axis
     s.time = time;
     s.states.resize(tree.size());
     s.inputs.assign(tree.size(), 0.0);
-    s.states[tree.leader] = {x0 + (v0 * h + 0.5 * u0 * h * h), v0 + u0 * h};
+    const auto leader = dynamics::exact_step(x0, v0, u0, h);
+    s.states[tree.leader] = {leader.position, leader.velocity};
     s.inputs[tree.leader] = u0;
     for (const Link& l : links) {  // top-down: the parent is already filled in
       const AxisState& p = s.states[l.parent];
-      s.states[l.agent] = {p.position + (l.z + (l.zdot * h + 0.5 * l.accel * h * h)),
-                           p.velocity + (l.zdot + l.accel * h)};
+      const auto z = dynamics::exact_step(l.z, l.zdot, l.accel, h);
+      s.states[l.agent] = {p.position + z.position, p.velocity + z.velocity};
       s.inputs[l.agent] = l.input;
     }
     run.samples.push_back(std::move(s));
@@ -208,22 +210,24 @@ ExactTreeRun simulate_tree_exact(const PursuitTree& tree, const std::vector<Axis
       if (l.accel != 0) {
         const double tv = -l.zdot / l.accel;
         if (tv > 0 && tv < h) {
-          const double zv = l.z + l.zdot * tv + 0.5 * l.accel * tv * tv;
+          const double zv = l.z + dynamics::displacement(l.zdot, l.accel, tv);
           if (std::abs(zv) > out.max_abs_separation) {
             out.max_abs_separation = std::abs(zv);
             out.max_abs_separation_time = t + tv;
           }
         }
       }
-      l.z += l.zdot * h + 0.5 * l.accel * h * h;
-      l.zdot += l.accel * h;
+      const auto z = dynamics::exact_step(l.z, l.zdot, l.accel, h);
+      l.z = z.position;
+      l.zdot = z.velocity;
       if (std::abs(l.z) > out.max_abs_separation) {
         out.max_abs_separation = std::abs(l.z);
         out.max_abs_separation_time = t_next;
       }
     }
-    x0 += v0 * h + 0.5 * u0 * h * h;
-    v0 += u0 * h;
+    const auto leader = dynamics::exact_step(x0, v0, u0, h);
+    x0 = leader.position;
+    v0 = leader.velocity;
     t = t_next;
     // Mode changes for the links whose event is now (a relative slack absorbs rounding).
     const double slack = 1e-12 * std::max(1.0, t);

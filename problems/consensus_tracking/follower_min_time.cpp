@@ -17,7 +17,9 @@
 
 #include "mast/dynamics/double_integrator.hpp"
 #include "mast/problems/time_optimal/min_time_problem.hpp"
+#include "mast/problems/time_optimal/collocation_layout.hpp"
 #include "mast/solvers/nlp/linear.hpp"
+#include "mast/common/text.hpp"
 
 namespace mast::problems {
 
@@ -28,18 +30,19 @@ constexpr double kDurationMin = 1e-6;  // s, keeps the step of the end phase pos
 constexpr int kMaxIterationsPerStart = 400;
 
 /// CollocationDefects names itself "defects"; each phase needs its own name.
-class PhaseDefects final : public nlp::ConstraintBlock {
+class PhaseDefects final : public solvers::ConstraintBlock {
  public:
   PhaseDefects(int k, const CollocationGrid& grid)
       : PhaseDefects(std::make_shared<CollocationDefects<Model>>(
-                         grid, name_of("duration", k), name_of("states", k), name_of("inputs", k)),
+                         grid, CollocationBlocks::phase(k).duration, CollocationBlocks::phase(k).states,
+                         CollocationBlocks::phase(k).inputs),
                      k) {}
   int expected_size(int k) const override { return inner_->expected_size(k); }
-  void evaluate(nlp::Blocks x, Eigen::Ref<Eigen::VectorXd> g) const override {
+  void evaluate(solvers::Blocks x, Eigen::Ref<Eigen::VectorXd> g) const override {
     inner_->evaluate(x, g);
   }
-  std::vector<nlp::Nonzero> sparsity(int k) const override { return inner_->sparsity(k); }
-  void jacobian(nlp::Blocks x, int k, Eigen::Ref<Eigen::VectorXd> values) const override {
+  std::vector<solvers::Nonzero> sparsity(int k) const override { return inner_->sparsity(k); }
+  void jacobian(solvers::Blocks x, int k, Eigen::Ref<Eigen::VectorXd> values) const override {
     inner_->jacobian(x, k, values);
   }
 
@@ -52,7 +55,7 @@ class PhaseDefects final : public nlp::ConstraintBlock {
 
  private:
   PhaseDefects(std::shared_ptr<const CollocationDefects<Model>> inner, int k)
-      : nlp::ConstraintBlock(name_of("defects", k), inner->touched(), inner->lower(),
+      : solvers::ConstraintBlock(name_of("defects", k), inner->touched(), inner->lower(),
                              inner->upper()),
         inner_(std::move(inner)) {}
   std::shared_ptr<const CollocationDefects<Model>> inner_;
@@ -61,15 +64,15 @@ class PhaseDefects final : public nlp::ConstraintBlock {
 std::string block(const char* what, int k) { return PhaseDefects::name_of(what, k); }
 
 /// (z, z') at the last point of phase k minus at the first point of phase k + 1.
-std::shared_ptr<nlp::LinearConstraint> continuity(int k, int points) {
+std::shared_ptr<solvers::LinearConstraint> continuity(int k, int points) {
   std::vector<Eigen::SparseMatrix<double>> a(2, Eigen::SparseMatrix<double>(2, 2 * points));
   for (int r = 0; r < 2; ++r) {
     a[0].insert(r, 2 * (points - 1) + r) = 1.0;
     a[1].insert(r, r) = -1.0;
   }
   for (auto& m : a) m.makeCompressed();
-  return std::make_shared<nlp::LinearConstraint>(
-      block("continuity", k), std::vector<std::string>{block("states", k), block("states", k + 1)},
+  return std::make_shared<solvers::LinearConstraint>(
+      block("continuity", k), std::vector<std::string>{CollocationBlocks::phase(k).states, CollocationBlocks::phase(k + 1).states},
       std::move(a), Eigen::VectorXd::Zero(2), Eigen::VectorXd::Zero(2));
 }
 
@@ -81,63 +84,61 @@ struct Setup {
   int phase_count() const { return static_cast<int>(leader->values.size()); }
   double start(int k) const { return k == 0 ? 0.0 : leader->switch_times[k - 1]; }
   /// Fixed length of phase k (s); infinite for the last phase.
-  double length(int k) const { return k + 1 < phase_count() ? start(k + 1) - start(k) : nlp::kInf; }
+  double length(int k) const { return k + 1 < phase_count() ? start(k + 1) - start(k) : solvers::kInf; }
   double w_lower(int k) const { return -beta - leader->values[k]; }
   double w_upper(int k) const { return beta - leader->values[k]; }
 };
 
 /// Phases 0..end; phase `end` has duration bounds [lo, hi] and ends at the origin.
-nlp::Problem build(const Setup& s, int end, double lo, double hi) {
+solvers::Problem build(const Setup& s, int end, double lo, double hi) {
   const int points = s.grid.points();
-  nlp::Problem problem;
+  solvers::Problem problem;
   for (int k = 0; k <= end; ++k) {
     const double d = k < end ? s.length(k) : hi;
-    problem.add_variables({block("duration", k), Eigen::VectorXd::Constant(1, k < end ? d : lo),
+    problem.add_variables({CollocationBlocks::phase(k).duration, Eigen::VectorXd::Constant(1, k < end ? d : lo),
                            Eigen::VectorXd::Constant(1, d), Eigen::VectorXd::Constant(1, d)});
-    problem.add_variables(nlp::variables(block("states", k), Eigen::VectorXd::Zero(2 * points)));
+    problem.add_variables(solvers::variables(CollocationBlocks::phase(k).states, Eigen::VectorXd::Zero(2 * points)));
     problem.add_variables(
-        {block("inputs", k), Eigen::VectorXd::Constant(points, s.w_lower(k)),
+        {CollocationBlocks::phase(k).inputs, Eigen::VectorXd::Constant(points, s.w_lower(k)),
          Eigen::VectorXd::Constant(points, s.w_upper(k)),
          Eigen::VectorXd::Constant(points, std::clamp(0.0, s.w_lower(k), s.w_upper(k)))});
     problem.add_constraint(std::make_shared<PhaseDefects>(k, s.grid));
     if (k > 0) problem.add_constraint(continuity(k - 1, points));
   }
-  problem.add_constraint(std::make_shared<PointStateConstraint>("initial_state", block("states", 0),
+  problem.add_constraint(std::make_shared<PointStateConstraint>("initial_state", CollocationBlocks::phase(0).states,
                                                                 0, Eigen::Vector2d(s.z0, s.zdot0)));
   problem.add_constraint(std::make_shared<PointStateConstraint>(
-      "final_state", block("states", end), points - 1, Eigen::Vector2d::Zero()));
-  problem.add_cost(std::make_shared<DurationCost>(block("duration", end)));
+      "final_state", CollocationBlocks::phase(end).states, points - 1, Eigen::Vector2d::Zero()));
+  problem.add_cost(std::make_shared<DurationCost>(CollocationBlocks::phase(end).duration));
   return problem;
 }
 
 /// The cubic through (z0, zdot0) at t = 0 and the origin at t = total, sampled at every phase's
 /// points, with its acceleration clamped to each phase's bounds. Knows nothing of the answer.
-void set_cubic_guess(nlp::Problem& problem, const Setup& s, int end, double end_duration) {
+void set_cubic_guess(solvers::Problem& problem, const Setup& s, int end, double end_duration) {
   const double total = s.start(end) + end_duration;
   const int points = s.grid.points();
   for (int k = 0; k <= end; ++k) {
     const double d = k < end ? s.length(k) : end_duration;
-    Eigen::VectorXd states(2 * points), inputs(points);
+    CollocationTrajectory guess;
+    guess.duration = d;
+    guess.states.resize(points, 2);
+    guess.inputs.resize(points, 1);
+    const Eigen::VectorXd z0 = Eigen::VectorXd::Constant(1, s.z0), zdot0 = Eigen::VectorXd::Constant(1, s.zdot0);
+    const Eigen::VectorXd origin = Eigen::VectorXd::Zero(1);
     for (int p = 0; p < points; ++p) {
-      const double t = s.start(k) + s.grid.fraction(p) * d, r = t / total;
-      // Hermite basis with the end values (0, 0): only h00 and h10 remain.
-      const double h00 = 2 * r * r * r - 3 * r * r + 1, h10 = r * r * r - 2 * r * r + r;
-      const double d00 = 6 * r * r - 6 * r, d10 = 3 * r * r - 4 * r + 1;
-      const double e00 = 12 * r - 6, e10 = 6 * r - 4;
-      states(2 * p) = h00 * s.z0 + h10 * total * s.zdot0;
-      states(2 * p + 1) = d00 * s.z0 / total + d10 * s.zdot0;
-      inputs(p) = std::clamp((e00 * s.z0 + e10 * total * s.zdot0) / (total * total), s.w_lower(k),
-                             s.w_upper(k));
+      const double t = s.start(k) + s.grid.fraction(p) * d;
+      const CubicPoint c = cubic_between(z0, zdot0, origin, origin, total, t / total);
+      guess.states.row(p) << c.position(0), c.velocity(0);
+      guess.inputs(p, 0) = std::clamp(c.acceleration(0), s.w_lower(k), s.w_upper(k));
     }
-    problem.set_initial(block("states", k), states);
-    problem.set_initial(block("inputs", k), inputs);
-    problem.set_initial(block("duration", k), Eigen::VectorXd::Constant(1, d));
+    set_initial_trajectory(problem, guess, CollocationBlocks::phase(k));
   }
 }
 
 /// Every block's initial value taken from a solution of a problem with the same layout.
-void set_guess_from(nlp::Problem& problem, const nlp::Problem& solved, const Eigen::VectorXd& x) {
-  for (const nlp::VariableBlock& b : solved.variable_blocks()) {
+void set_guess_from(solvers::Problem& problem, const solvers::Problem& solved, const Eigen::VectorXd& x) {
+  for (const solvers::VariableBlock& b : solved.variable_blocks()) {
     Eigen::VectorXd v = solved.block_value(b.name, x);
     const int i = problem.variable_offset(b.name);
     v = v.cwiseMax(problem.variable_lower().segment(i, v.size()))
@@ -146,7 +147,7 @@ void set_guess_from(nlp::Problem& problem, const nlp::Problem& solved, const Eig
   }
 }
 
-void fill_solution(FollowerMinTime& out, const nlp::Problem& problem, const Setup& s, int end) {
+void fill_solution(FollowerMinTime& out, const solvers::Problem& problem, const Setup& s, int end) {
   const int points = s.grid.points(), n = points * (end + 1);
   out.t.resize(n);
   out.z.resize(n);
@@ -155,26 +156,19 @@ void fill_solution(FollowerMinTime& out, const nlp::Problem& problem, const Setu
   out.u_follower.resize(n);
   out.phase.resize(n);
   for (int k = 0; k <= end; ++k) {
-    const double d = problem.block_value(block("duration", k), out.result.x)(0);
-    const Eigen::VectorXd st = problem.block_value(block("states", k), out.result.x);
-    const Eigen::VectorXd in = problem.block_value(block("inputs", k), out.result.x);
+    const CollocationTrajectory phase =
+        read_trajectory(problem, out.result.x, CollocationBlocks::phase(k), Model::state_size, Model::input_size);
     for (int p = 0; p < points; ++p) {
       const int i = k * points + p;
-      out.t(i) = s.start(k) + s.grid.fraction(p) * d;
-      out.z(i) = st(2 * p);
-      out.zdot(i) = st(2 * p + 1);
-      out.w(i) = in(p);
-      out.u_follower(i) = in(p) + s.leader->values[k];
+      out.t(i) = s.start(k) + s.grid.fraction(p) * phase.duration;
+      out.z(i) = phase.states(p, 0);
+      out.zdot(i) = phase.states(p, 1);
+      out.w(i) = phase.inputs(p, 0);
+      out.u_follower(i) = phase.inputs(p, 0) + s.leader->values[k];
       out.phase(i) = k;
     }
   }
   out.duration = out.t(n - 1);
-}
-
-std::string fmt(double v) {
-  std::ostringstream o;
-  o << v;
-  return o.str();
 }
 
 }  // namespace
@@ -183,15 +177,15 @@ FollowerMinTime follower_min_time_against(double z0, double zdot0, double accel_
                                           const dynamics::PiecewiseConstantInput& leader_input,
                                           const CollocationGrid& grid,
                                           const std::string& solver_name,
-                                          const nlp::SolverOptions& options,
+                                          const solvers::SolverOptions& options,
                                           const std::vector<double>& guess_scales) {
   const std::string where = "follower_min_time_against: ";
   if (!std::isfinite(z0) || !std::isfinite(zdot0))
-    throw std::invalid_argument(where + "initial difference state (z0 = " + fmt(z0) +
-                                " m, zdot0 = " + fmt(zdot0) + " m/s) must be finite");
+    throw std::invalid_argument(where + "initial difference state (z0 = " + common::shortest(z0) +
+                                " m, zdot0 = " + common::shortest(zdot0) + " m/s) must be finite");
   if (!std::isfinite(accel_bound_follower) || !(accel_bound_follower > 0))
     throw std::invalid_argument(
-        where + "follower acceleration bound beta_i = " + fmt(accel_bound_follower) +
+        where + "follower acceleration bound beta_i = " + common::shortest(accel_bound_follower) +
         " m/s^2 is invalid; it must be finite and > 0");
   // |u_0| <= beta_i: beyond it the follower could not stay captured (see the header).
   leader_input.validate(where + "leader input (m/s^2, bound beta_i)", accel_bound_follower);
@@ -203,9 +197,9 @@ FollowerMinTime follower_min_time_against(double z0, double zdot0, double accel_
   const Setup s{z0, zdot0, accel_bound_follower, &leader_input, grid};
   // A start that stalls (barrier parameter at its floor while the switch crawls node by node)
   // rarely recovers; capping its iterations hands over to the next guess.
-  nlp::SolverOptions capped = options;
+  solvers::SolverOptions capped = options;
   capped.max_iterations = std::min(options.max_iterations, kMaxIterationsPerStart);
-  const auto solver = nlp::make_solver(solver_name, capped);
+  const auto solver = solvers::make_solver(solver_name, capped);
   // A capture time of the right order that knows nothing of the answer: cancel the velocity
   // and cover the distance with the bound left after the largest leader input.
   double max_leader = 0;
@@ -223,22 +217,22 @@ FollowerMinTime follower_min_time_against(double z0, double zdot0, double accel_
     // until capture is feasible.
     const double end_max = last ? 100.0 * std::max(base, s.start(end)) + 10.0 : s.length(end);
     const double end_base = last ? std::max(base - s.start(end), 0.1 * base) : s.length(end);
-    nlp::Result feasible;
-    std::unique_ptr<nlp::Problem> fixed;
+    solvers::Result feasible;
+    std::unique_ptr<solvers::Problem> fixed;
     for (double length = end_base; length <= end_max; length *= 2) {
-      fixed = std::make_unique<nlp::Problem>(build(s, end, length, length));
+      fixed = std::make_unique<solvers::Problem>(build(s, end, length, length));
       set_cubic_guess(*fixed, s, end, length);
       feasible = solver->solve(*fixed);
-      if (feasible.status != nlp::Status::Infeasible || !last) break;
+      if (feasible.status != solvers::Status::infeasible || !last) break;
     }
     if (!feasible.success()) {
       // Only a verdict of infeasibility moves on to the next phase; any other failure of the
       // feasibility solve leaves the answer unknown and is reported.
       out.result = feasible;
-      if (!last && feasible.status == nlp::Status::Infeasible) continue;
+      if (!last && feasible.status == solvers::Status::infeasible) continue;
       return out;
     }
-    nlp::Problem problem = build(s, end, kDurationMin, end_max);
+    solvers::Problem problem = build(s, end, kDurationMin, end_max);
     // First from the feasible point; the cubic guesses are fallbacks only (see the header).
     FollowerMinTime best;
     int successes = 0, tried = 0;

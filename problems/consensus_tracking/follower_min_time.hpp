@@ -40,7 +40,7 @@
 namespace mast::problems {
 
 struct FollowerMinTime {
-  nlp::Result result;   // of the returned minimum-time solve (or the last failed one)
+  solvers::Result result;   // of the returned minimum-time solve (or the last failed one)
   double duration = 0;  // s, capture time T from t = 0
   int end_phase = -1;   // phase K (0-based) in which the capture happens; -1 when none found
   int phases = 0;       // leader phases up to and including end_phase (end_phase + 1)
@@ -67,7 +67,7 @@ struct FollowerMinTime {
 FollowerMinTime follower_min_time_against(
     double z0, double zdot0, double accel_bound_follower,
     const dynamics::PiecewiseConstantInput& leader_input, const CollocationGrid& grid_per_phase,
-    const std::string& solver = "ipopt", const nlp::SolverOptions& options = {},
+    const std::string& solver = "ipopt", const solvers::SolverOptions& options = {},
     const std::vector<double>& guess_scales = {0.25, 1.0, 4.0});
 
 }  // namespace mast::problems

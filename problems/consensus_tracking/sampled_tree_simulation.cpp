@@ -8,6 +8,7 @@
 #include <utility>
 
 #include "mast/solvers/closed_form/min_max_pursuit.hpp"
+#include "mast/dynamics/double_integrator.hpp"
 
 namespace mast::problems {
 namespace {
@@ -186,7 +187,7 @@ void SampledTreeSimulation::step_leader(double t0, double h) {
     const double end = idx < sw.size() ? std::min(t1, sw[idx]) : t1;
     const double d = end - t;
     const double v1 = v + u * d;
-    const double dx = v * d + 0.5 * u * d * d;
+    const double dx = dynamics::displacement(v, u, d);
     dist += step_distance(dx, v, v1, u);
     x += dx;
     v = v1;
@@ -364,8 +365,9 @@ void evaluate(const DifferenceTrajectory& d, double t, std::size_t& k, double& e
   }
   const double h = d.t[k + 1] - d.t[k], tau = t - d.t[k];
   const double a = (d.e_rate[k + 1] - d.e_rate[k]) / h;
-  e = d.e[k] + d.e_rate[k] * tau + 0.5 * a * tau * tau;
-  e_rate = d.e_rate[k] + a * tau;
+  const auto moved = dynamics::exact_step(d.e[k], d.e_rate[k], a, tau);
+  e = moved.position;
+  e_rate = moved.velocity;
 }
 
 }  // namespace

@@ -117,21 +117,21 @@ WorstCaseLeaderResult worst_case_leader(const PursuitTree& tree,
   WorstCaseLeaderResult result;
   std::mt19937_64 rng(spec.seed);
   std::uniform_real_distribution<double> uniform(-beta0, beta0);
-  nlp::SolverOptions global, local;
+  solvers::SolverOptions global, local;
   global.max_evaluations = spec.global_evaluations;
   global.seed = spec.seed;
   local.max_evaluations = spec.local_evaluations;
   local.tolerance = 1e-10;
-  const auto solve = [&](const std::string& method, const nlp::SolverOptions& options,
+  const auto solve = [&](const std::string& method, const solvers::SolverOptions& options,
                          const Eigen::VectorXd& lower, const Eigen::VectorXd& upper,
                          const Eigen::VectorXd& start) {
-    nlp::Problem problem;
+    solvers::Problem problem;
     problem.add_variables({"leader_input", lower, upper, start});
     // Minimised: minus the capture time (derivative-free methods only).
-    problem.add_cost(std::make_shared<nlp::FunctionCost>(
+    problem.add_cost(std::make_shared<solvers::FunctionCost>(
         "negative_capture_time", "leader_input",
         [search](const Eigen::VectorXd& u) { return -search->time_of(u); }));
-    result.solves.push_back(nlp::make_solver(method, options)->solve(problem));
+    result.solves.push_back(solvers::make_solver(method, options)->solve(problem));
   };
   for (int doubling = 0; doubling <= spec.max_horizon_doublings; ++doubling) {
     // 1. Bang-bang with free switch times, each first sign.

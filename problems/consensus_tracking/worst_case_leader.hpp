@@ -43,7 +43,7 @@ struct WorstCaseLeaderResult {
   dynamics::PiecewiseConstantInput input;    // the leader input that produced it
   double horizon_s = 0;                      // H of the final search
   long evaluations = 0;                      // simulations run
-  std::vector<nlp::Result> solves;           // every solve, for status reporting
+  std::vector<solvers::Result> solves;           // every solve, for status reporting
 };
 
 /// Throws std::invalid_argument for a bad tree or states, an unknown follower, pieces < 1, switches < 0 or a

@@ -192,10 +192,10 @@ GeromelColaneriTest geromel_colaneri_test(const std::vector<Eigen::MatrixXd>& mo
   const auto r = solvers::solve_lmi(problem.lmi, o.lmi);
   GeromelColaneriTest out;
   out.status = r.status;
-  out.message = r.message;
+  out.message = r.solver_message;
   out.iterations = r.iterations;
   for (const auto& b : basis.per_mode) out.unknowns.push_back(b.size());
-  if (!solvers::has_solution(r.status)) return out;
+  if (!r.success()) return out;
   out.margin = problem.lmi.value(problem.t, r.y);
   for (const auto& pv : problem.p) out.p.push_back(pv.value(problem.lmi, r.y));
   out.check = check_lmi_certificate(modes, out.p, dwell_time);
@@ -277,10 +277,10 @@ CommonLyapunov common_lyapunov(const std::vector<Eigen::MatrixXd>& modes, const 
   const auto r = solvers::solve_lmi(problem.lmi, o.lmi);
   CommonLyapunov out;
   out.status = r.status;
-  out.message = r.message;
+  out.message = r.solver_message;
   out.iterations = r.iterations;
   out.dwell_time = std::numeric_limits<double>::infinity();
-  if (!solvers::has_solution(r.status)) return out;
+  if (!r.success()) return out;
   out.margin = problem.lmi.value(problem.t, r.y);
   out.p = problem.p[0].value(problem.lmi, r.y);
   out.check = check_lmi_certificate(modes, {out.p}, 0);

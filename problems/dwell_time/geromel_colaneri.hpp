@@ -57,7 +57,7 @@ struct GeromelColaneriTest {
   bool certified = false;            // solution, margin > tolerance and check.passed()
   double margin = 0;                 // t*
   std::vector<Eigen::MatrixXd> p;    // P_i
-  solvers::LmiStatus status = solvers::LmiStatus::numerical_trouble;
+  solvers::Status status = solvers::Status::failed;
   std::string message;
   int iterations = 0;
   LmiCertificateCheck check;
@@ -87,7 +87,7 @@ struct CommonLyapunov {
   double dwell_time = 0;     // 0 when feasible; +inf when this test alone certifies nothing
   Eigen::MatrixXd p;
   double margin = 0;
-  solvers::LmiStatus status = solvers::LmiStatus::numerical_trouble;
+  solvers::Status status = solvers::Status::failed;
   std::string message;
   int iterations = 0;
   LmiCertificateCheck check;

@@ -45,7 +45,7 @@ Decay decay_at(const Eigen::MatrixXd& a, double chi, int* solves) {
   lmi.add_lmi("decay", solvers::LmiExpression(n).lyapunov(p, a, -1).matrix(p, -2 * chi));
   ++*solves;
   const auto r = solvers::solve_lmi(lmi);
-  if (!solvers::has_solution(r.status)) return {};
+  if (!r.success()) return {};
   return certified_decay(a, lmi.value(p, r.y));
 }
 

@@ -98,15 +98,15 @@ SwitchingLowerBound switching_lower_bound(const std::vector<Eigen::MatrixXd>& fa
         const Eigen::VectorXd lo = Eigen::VectorXd::Zero(length);
         const Eigen::VectorXd hi = Eigen::VectorXd::Constant(length, o.extra_max_factor * std::max(tau, 1e-6));
         const auto solve = [&](const std::string& method, int evals, const Eigen::VectorXd& start) {
-          nlp::Problem p;
+          solvers::Problem p;
           p.add_variables({"extra", lo, hi, start});
-          p.add_cost(std::make_shared<nlp::FunctionCost>(
+          p.add_cost(std::make_shared<solvers::FunctionCost>(
               "negative_log_radius", "extra",
               [search](const Eigen::VectorXd& e) { return -search->log_rho(e); }));
-          nlp::SolverOptions opts;
+          solvers::SolverOptions opts;
           opts.max_evaluations = evals;
           opts.seed = o.seed;
-          nlp::make_solver(method, opts)->solve(p);
+          solvers::make_solver(method, opts)->solve(p);
         };
         // Shortest intervals first (often the worst), then the global search and polishes.
         search->log_rho(lo);

@@ -43,34 +43,34 @@ Eigen::MatrixXd exact_hessian(const KThetaAxisData& data, const Eigen::VectorXd&
 // 1/2 |r|^2 over the scaled parameters, with the gradient J^T r from one forward-mode pass
 // (derivative vectors of fixed size, on the stack) and the exact Hessian (forward over
 // forward): Ipopt then takes Newton steps instead of building a limited-memory approximation.
-class SquaredError final : public nlp::CostTerm {
+class SquaredError final : public solvers::CostTerm {
  public:
   SquaredError(std::shared_ptr<const KThetaAxisData> data, Eigen::VectorXd scale)
-      : nlp::CostTerm("squared_position_error", {"scaled_parameters"}), data_(std::move(data)),
+      : solvers::CostTerm("squared_position_error", {"scaled_parameters"}), data_(std::move(data)),
         scale_(std::move(scale)) {}
 
   int expected_size(int) const override { return kKThetaParameters; }
 
-  double evaluate(nlp::Blocks x) const override {
+  double evaluate(solvers::Blocks x) const override {
     const Eigen::VectorXd p = scale_.cwiseProduct(x[0]);
     return 0.5 * k_theta_residuals<double>(*data_, p).squaredNorm();
   }
 
-  void gradient(nlp::Blocks x, int, Eigen::Ref<Eigen::VectorXd> grad) const override {
+  void gradient(solvers::Blocks x, int, Eigen::Ref<Eigen::VectorXd> grad) const override {
     std::lock_guard<std::mutex> lock(mutex_);
     update(x);
     grad = scale_.cwiseProduct(J_.transpose() * r_);
   }
 
   bool has_hessian() const override { return true; }
-  void hessian(nlp::Blocks x, Eigen::Ref<Eigen::MatrixXd> h) const override {
+  void hessian(solvers::Blocks x, Eigen::Ref<Eigen::MatrixXd> h) const override {
     std::lock_guard<std::mutex> lock(mutex_);
     update(x);
     h = scale_.asDiagonal() * exact_hessian(*data_, scale_.cwiseProduct(x[0])) * scale_.asDiagonal();
   }
 
  private:
-  void update(nlp::Blocks x) const {
+  void update(solvers::Blocks x) const {
     const Eigen::VectorXd p = scale_.cwiseProduct(x[0]);
     if (has_cache_ && p == p_) return;
     J_ = k_theta_jacobian(*data_, p, &r_);
@@ -174,8 +174,8 @@ KThetaProblem k_theta_problem(const KThetaAxisData& data, const KThetaBounds& b)
   validate(data);
   const Eigen::VectorXd guess = k_theta_initial_guess(data, b);
   Eigen::VectorXd lo(kKThetaParameters), hi(kKThetaParameters);
-  lo << b.k_theta_min, b.lag_min, -nlp::kInf, -nlp::kInf;
-  hi << b.k_theta_max, b.lag_max, nlp::kInf, nlp::kInf;
+  lo << b.k_theta_min, b.lag_min, -solvers::kInf, -solvers::kInf;
+  hi << b.k_theta_max, b.lag_max, solvers::kInf, solvers::kInf;
   const Eigen::VectorXd start = guess.cwiseMax(lo).cwiseMin(hi);
   // Scale each parameter by the norm of its residual-Jacobian column at the start, so that the
   // quasi-Newton method sees a problem of unit sensitivities (the raw columns differ by orders

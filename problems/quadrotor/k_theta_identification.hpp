@@ -97,7 +97,7 @@ Eigen::VectorXd k_theta_initial_guess(const KThetaAxisData& data, const KThetaBo
 /// the residual Jacobian's column norms at the start), cost "squared_position_error", started
 /// from k_theta_initial_guess clamped into the bounds.
 struct KThetaProblem {
-  nlp::Problem problem;
+  solvers::Problem problem;
   Eigen::VectorXd scale;
   Eigen::VectorXd parameters(const Eigen::VectorXd& x) const { return scale.cwiseProduct(x); }
 };

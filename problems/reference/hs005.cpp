@@ -13,7 +13,7 @@ namespace {
 
 struct Hs005Cost {
   template <class T>
-  T operator()(const std::vector<nlp::Vec<T>>& b) const {
+  T operator()(const std::vector<solvers::Vec<T>>& b) const {
     using std::sin;  // AutoDiffScalar's sin is found by argument-dependent lookup
     const auto& x = b[0];
     const T d = x[0] - x[1];
@@ -29,7 +29,7 @@ ReferenceProblem hs005(Bounds /*bounds: already finite*/) {
   r.name = "hs005";
   r.problem.add_variables(
       {"x", Eigen::Vector2d(-1.5, -3.0), Eigen::Vector2d(4.0, 3.0), Eigen::Vector2d(0.0, 0.0)});
-  r.problem.add_cost(nlp::autodiff_cost("hs005_objective", {{"x", 2}}, Hs005Cost{}));
+  r.problem.add_cost(solvers::autodiff_cost("hs005_objective", {{"x", 2}}, Hs005Cost{}));
   r.optimal_f = -std::sqrt(3.0) / 2.0 - pi / 3.0;
   r.optimal_x = Eigen::Vector2d(0.5 - pi / 3.0, -0.5 - pi / 3.0);
   r.solvers = {"ipopt",        "nlopt-slsqp", "nlopt-mma",    "nlopt-ccsaq", "nlopt-cobyla",

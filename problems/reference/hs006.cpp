@@ -9,7 +9,7 @@ namespace {
 
 struct Hs006Cost {
   template <class T>
-  T operator()(const std::vector<nlp::Vec<T>>& b) const {
+  T operator()(const std::vector<solvers::Vec<T>>& b) const {
     const T d = 1.0 - b[0][0];
     return d * d;
   }
@@ -17,7 +17,7 @@ struct Hs006Cost {
 
 struct Hs006Valley {
   template <class T>
-  void operator()(const std::vector<nlp::Vec<T>>& b, nlp::Vec<T>& g) const {
+  void operator()(const std::vector<solvers::Vec<T>>& b, solvers::Vec<T>& g) const {
     const auto& x = b[0];
     g[0] = 10.0 * (x[1] - x[0] * x[0]);
   }
@@ -28,16 +28,16 @@ struct Hs006Valley {
 ReferenceProblem hs006(Bounds bounds) {
   ReferenceProblem r;
   r.name = "hs006";
-  const double box = bounds == Bounds::SearchBox ? 10.0 : nlp::kInf;
-  r.problem.add_variables(nlp::variables("x", Eigen::Vector2d(-1.2, 1.0), -box, box));
-  r.problem.add_cost(nlp::autodiff_cost("hs006_objective", {{"x", 2}}, Hs006Cost{}));
-  r.problem.add_constraint(nlp::autodiff_constraint("hs006_valley", {{"x", 2}},
+  const double box = bounds == Bounds::search_box ? 10.0 : solvers::kInf;
+  r.problem.add_variables(solvers::variables("x", Eigen::Vector2d(-1.2, 1.0), -box, box));
+  r.problem.add_cost(solvers::autodiff_cost("hs006_objective", {{"x", 2}}, Hs006Cost{}));
+  r.problem.add_constraint(solvers::autodiff_constraint("hs006_valley", {{"x", 2}},
                                                     Eigen::VectorXd::Zero(1),
                                                     Eigen::VectorXd::Zero(1), Hs006Valley{}));
   r.optimal_f = 0.0;
   r.optimal_x = Eigen::Vector2d(1.0, 1.0);
   r.solvers = {"ipopt", "nlopt-slsqp", "nlopt-cobyla"};
-  if (bounds == Bounds::SearchBox) r.solvers.push_back("nlopt-isres");
+  if (bounds == Bounds::search_box) r.solvers.push_back("nlopt-isres");
   r.notes = "Hock & Schittkowski (1981) problem 6. SearchBox: [-10, 10]^2.";
   return r;
 }

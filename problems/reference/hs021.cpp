@@ -9,7 +9,7 @@ namespace {
 
 struct Hs021Cost {
   template <class T>
-  T operator()(const std::vector<nlp::Vec<T>>& b) const {
+  T operator()(const std::vector<solvers::Vec<T>>& b) const {
     const auto& x = b[0];
     return 0.01 * x[0] * x[0] + x[1] * x[1] - 100.0;
   }
@@ -17,7 +17,7 @@ struct Hs021Cost {
 
 struct Hs021Linear {
   template <class T>
-  void operator()(const std::vector<nlp::Vec<T>>& b, nlp::Vec<T>& g) const {
+  void operator()(const std::vector<solvers::Vec<T>>& b, solvers::Vec<T>& g) const {
     const auto& x = b[0];
     g[0] = 10.0 * x[0] - x[1];
   }
@@ -32,10 +32,10 @@ ReferenceProblem hs021(Bounds /*bounds: already finite*/) {
   // projection onto the bounds, which also satisfies the constraint.
   r.problem.add_variables(
       {"x", Eigen::Vector2d(2.0, -50.0), Eigen::Vector2d(50.0, 50.0), Eigen::Vector2d(2.0, -1.0)});
-  r.problem.add_cost(nlp::autodiff_cost("hs021_objective", {{"x", 2}}, Hs021Cost{}));
+  r.problem.add_cost(solvers::autodiff_cost("hs021_objective", {{"x", 2}}, Hs021Cost{}));
   r.problem.add_constraint(
-      nlp::autodiff_constraint("hs021_linear", {{"x", 2}}, Eigen::VectorXd::Constant(1, 10.0),
-                               Eigen::VectorXd::Constant(1, nlp::kInf), Hs021Linear{}));
+      solvers::autodiff_constraint("hs021_linear", {{"x", 2}}, Eigen::VectorXd::Constant(1, 10.0),
+                               Eigen::VectorXd::Constant(1, solvers::kInf), Hs021Linear{}));
   r.optimal_f = -99.96;
   r.optimal_x = Eigen::Vector2d(2.0, 0.0);
   r.solvers = {"ipopt", "nlopt-slsqp", "nlopt-mma", "nlopt-ccsaq", "nlopt-cobyla", "nlopt-isres"};

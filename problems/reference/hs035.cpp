@@ -9,7 +9,7 @@ namespace {
 
 struct Hs035Cost {
   template <class T>
-  T operator()(const std::vector<nlp::Vec<T>>& b) const {
+  T operator()(const std::vector<solvers::Vec<T>>& b) const {
     const auto& x = b[0];
     return 9.0 - 8.0 * x[0] - 6.0 * x[1] - 4.0 * x[2] + 2.0 * x[0] * x[0] + 2.0 * x[1] * x[1] +
            x[2] * x[2] + 2.0 * x[0] * x[1] + 2.0 * x[0] * x[2];
@@ -18,7 +18,7 @@ struct Hs035Cost {
 
 struct Hs035Budget {
   template <class T>
-  void operator()(const std::vector<nlp::Vec<T>>& b, nlp::Vec<T>& g) const {
+  void operator()(const std::vector<solvers::Vec<T>>& b, solvers::Vec<T>& g) const {
     const auto& x = b[0];
     g[0] = 3.0 - x[0] - x[1] - 2.0 * x[2];
   }
@@ -30,16 +30,16 @@ ReferenceProblem hs035(Bounds bounds) {
   ReferenceProblem r;
   r.name = "hs035";
   // x >= 0 and the constraint already confine x to [0, 3]^3; the box changes nothing.
-  const double upper = bounds == Bounds::SearchBox ? 3.0 : nlp::kInf;
-  r.problem.add_variables(nlp::variables("x", Eigen::Vector3d::Constant(0.5), 0.0, upper));
-  r.problem.add_cost(nlp::autodiff_cost("hs035_objective", {{"x", 3}}, Hs035Cost{}));
+  const double upper = bounds == Bounds::search_box ? 3.0 : solvers::kInf;
+  r.problem.add_variables(solvers::variables("x", Eigen::Vector3d::Constant(0.5), 0.0, upper));
+  r.problem.add_cost(solvers::autodiff_cost("hs035_objective", {{"x", 3}}, Hs035Cost{}));
   r.problem.add_constraint(
-      nlp::autodiff_constraint("hs035_budget", {{"x", 3}}, Eigen::VectorXd::Zero(1),
-                               Eigen::VectorXd::Constant(1, nlp::kInf), Hs035Budget{}));
+      solvers::autodiff_constraint("hs035_budget", {{"x", 3}}, Eigen::VectorXd::Zero(1),
+                               Eigen::VectorXd::Constant(1, solvers::kInf), Hs035Budget{}));
   r.optimal_f = 1.0 / 9.0;
   r.optimal_x = Eigen::Vector3d(4.0 / 3.0, 7.0 / 9.0, 4.0 / 9.0);
   r.solvers = {"ipopt", "nlopt-slsqp", "nlopt-mma", "nlopt-ccsaq", "nlopt-cobyla"};
-  if (bounds == Bounds::SearchBox) r.solvers.push_back("nlopt-isres");
+  if (bounds == Bounds::search_box) r.solvers.push_back("nlopt-isres");
   r.notes = "Hock & Schittkowski (1981) problem 35. SearchBox: x <= 3, implied by the constraint.";
   return r;
 }

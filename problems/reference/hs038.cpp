@@ -10,7 +10,7 @@ namespace {
 
 struct Hs038Cost {
   template <class T>
-  T operator()(const std::vector<nlp::Vec<T>>& b) const {
+  T operator()(const std::vector<solvers::Vec<T>>& b) const {
     const auto& x = b[0];
     const T v1 = x[1] - x[0] * x[0], o1 = 1.0 - x[0];
     const T v2 = x[3] - x[2] * x[2], o2 = 1.0 - x[2];
@@ -26,8 +26,8 @@ ReferenceProblem hs038(Bounds /*bounds: already finite*/) {
   ReferenceProblem r;
   r.name = "hs038";
   r.problem.add_variables(
-      nlp::variables("x", Eigen::Vector4d(-3.0, -1.0, -3.0, -1.0), -10.0, 10.0));
-  r.problem.add_cost(nlp::autodiff_cost("hs038_objective", {{"x", 4}}, Hs038Cost{}));
+      solvers::variables("x", Eigen::Vector4d(-3.0, -1.0, -3.0, -1.0), -10.0, 10.0));
+  r.problem.add_cost(solvers::autodiff_cost("hs038_objective", {{"x", 4}}, Hs038Cost{}));
   r.optimal_f = 0.0;
   r.optimal_x = Eigen::Vector4d::Ones();
   r.solvers = {"ipopt",        "nlopt-slsqp", "nlopt-mma",    "nlopt-ccsaq", "nlopt-cobyla",

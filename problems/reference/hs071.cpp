@@ -10,7 +10,7 @@ namespace {
 
 struct Hs071Cost {
   template <class T>
-  T operator()(const std::vector<nlp::Vec<T>>& b) const {
+  T operator()(const std::vector<solvers::Vec<T>>& b) const {
     const auto& x = b[0];
     return x[0] * x[3] * (x[0] + x[1] + x[2]) + x[2];
   }
@@ -18,7 +18,7 @@ struct Hs071Cost {
 
 struct Hs071Product {
   template <class T>
-  void operator()(const std::vector<nlp::Vec<T>>& b, nlp::Vec<T>& g) const {
+  void operator()(const std::vector<solvers::Vec<T>>& b, solvers::Vec<T>& g) const {
     const auto& x = b[0];
     g[0] = x[0] * x[1] * x[2] * x[3];
   }
@@ -26,7 +26,7 @@ struct Hs071Product {
 
 struct Hs071Sphere {
   template <class T>
-  void operator()(const std::vector<nlp::Vec<T>>& b, nlp::Vec<T>& g) const {
+  void operator()(const std::vector<solvers::Vec<T>>& b, solvers::Vec<T>& g) const {
     g[0] = b[0].squaredNorm();
   }
 };
@@ -36,13 +36,13 @@ struct Hs071Sphere {
 ReferenceProblem hs071(Bounds /*bounds: already finite*/) {
   ReferenceProblem r;
   r.name = "hs071";
-  r.problem.add_variables(nlp::variables("x", Eigen::Vector4d(1.0, 5.0, 5.0, 1.0), 1.0, 5.0));
-  r.problem.add_cost(nlp::autodiff_cost("hs071_objective", {{"x", 4}}, Hs071Cost{}));
+  r.problem.add_variables(solvers::variables("x", Eigen::Vector4d(1.0, 5.0, 5.0, 1.0), 1.0, 5.0));
+  r.problem.add_cost(solvers::autodiff_cost("hs071_objective", {{"x", 4}}, Hs071Cost{}));
   r.problem.add_constraint(
-      nlp::autodiff_constraint("hs071_product", {{"x", 4}}, Eigen::VectorXd::Constant(1, 25.0),
-                               Eigen::VectorXd::Constant(1, nlp::kInf), Hs071Product{}));
+      solvers::autodiff_constraint("hs071_product", {{"x", 4}}, Eigen::VectorXd::Constant(1, 25.0),
+                               Eigen::VectorXd::Constant(1, solvers::kInf), Hs071Product{}));
   r.problem.add_constraint(
-      nlp::autodiff_constraint("hs071_sphere", {{"x", 4}}, Eigen::VectorXd::Constant(1, 40.0),
+      solvers::autodiff_constraint("hs071_sphere", {{"x", 4}}, Eigen::VectorXd::Constant(1, 40.0),
                                Eigen::VectorXd::Constant(1, 40.0), Hs071Sphere{}));
   r.optimal_f = 17.0140173;
   r.optimal_x = Eigen::Vector4d(1.0, 4.7429994, 3.8211503, 1.3794082);

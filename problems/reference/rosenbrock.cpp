@@ -9,7 +9,7 @@ namespace {
 
 struct RosenbrockCost {
   template <class T>
-  T operator()(const std::vector<nlp::Vec<T>>& b) const {
+  T operator()(const std::vector<solvers::Vec<T>>& b) const {
     const auto& x = b[0];
     const T valley = x[1] - x[0] * x[0];
     const T offset = 1.0 - x[0];
@@ -22,13 +22,13 @@ struct RosenbrockCost {
 ReferenceProblem rosenbrock(Bounds bounds) {
   ReferenceProblem r;
   r.name = "rosenbrock";
-  const double box = bounds == Bounds::SearchBox ? 5.0 : nlp::kInf;
-  r.problem.add_variables(nlp::variables("x", Eigen::Vector2d(-1.2, 1.0), -box, box));
-  r.problem.add_cost(nlp::autodiff_cost("rosenbrock", {{"x", 2}}, RosenbrockCost{}));
+  const double box = bounds == Bounds::search_box ? 5.0 : solvers::kInf;
+  r.problem.add_variables(solvers::variables("x", Eigen::Vector2d(-1.2, 1.0), -box, box));
+  r.problem.add_cost(solvers::autodiff_cost("rosenbrock", {{"x", 2}}, RosenbrockCost{}));
   r.optimal_f = 0.0;
   r.optimal_x = Eigen::Vector2d(1.0, 1.0);
   r.solvers = {"ipopt", "nlopt-slsqp", "nlopt-mma", "nlopt-ccsaq", "nlopt-cobyla", "nlopt-bobyqa"};
-  if (bounds == Bounds::SearchBox)
+  if (bounds == Bounds::search_box)
     r.solvers.insert(r.solvers.end(), {"nlopt-isres", "nlopt-direct", "nlopt-crs2"});
   r.notes = "H. H. Rosenbrock, Comput. J. 3 (1960) 175-184. SearchBox: [-5, 5]^2.";
   return r;

@@ -16,14 +16,14 @@
 
 namespace mast::problems {
 
-enum class CollocationScheme { Trapezoidal, HermiteSimpson };
+enum class CollocationScheme { trapezoidal, hermite_simpson };
 
 struct CollocationGrid {
   int nodes = 101;
-  CollocationScheme scheme = CollocationScheme::Trapezoidal;
+  CollocationScheme scheme = CollocationScheme::trapezoidal;
 
   int intervals() const { return nodes - 1; }
-  int stride() const { return scheme == CollocationScheme::Trapezoidal ? 1 : 2; }
+  int stride() const { return scheme == CollocationScheme::trapezoidal ? 1 : 2; }
   int points() const { return stride() * intervals() + 1; }
   /// Time of point p as a fraction of the duration.
   double fraction(int p) const { return static_cast<double>(p) / (points() - 1); }
@@ -46,7 +46,7 @@ Eigen::VectorX<T> interval_defects(const CollocationGrid& grid, const T& duratio
     f[j] = Model::template derivative<T>(t, x[j], u);
   }
   Eigen::VectorX<T> d(nx * grid.stride());
-  if (grid.scheme == CollocationScheme::Trapezoidal) {
+  if (grid.scheme == CollocationScheme::trapezoidal) {
     d = x[1] - x[0] - (h / 2.0) * (f[0] + f[1]);
   } else {
     d.template head<nx>() = x[1] - (x[0] + x[2]) / 2.0 - (h / 8.0) * (f[0] - f[2]);
@@ -57,13 +57,13 @@ Eigen::VectorX<T> interval_defects(const CollocationGrid& grid, const T& duratio
 
 /// The "defects" constraint block: touches {duration, states, inputs}; every row is an equality.
 template <class Model>
-class CollocationDefects : public nlp::ConstraintBlock {
+class CollocationDefects : public solvers::ConstraintBlock {
  public:
   static constexpr int nx = Model::state_size, nu = Model::input_size;
 
   CollocationDefects(CollocationGrid grid, std::string duration, std::string states,
                      std::string inputs)
-      : nlp::ConstraintBlock("defects", {std::move(duration), std::move(states), std::move(inputs)},
+      : solvers::ConstraintBlock("defects", {std::move(duration), std::move(states), std::move(inputs)},
                              Eigen::VectorXd::Zero(rows_for(grid)),
                              Eigen::VectorXd::Zero(rows_for(grid))),
         grid_(grid) {}
@@ -72,7 +72,7 @@ class CollocationDefects : public nlp::ConstraintBlock {
     return k == 0 ? 1 : (k == 1 ? nx : nu) * grid_.points();
   }
 
-  void evaluate(nlp::Blocks x, Eigen::Ref<Eigen::VectorXd> g) const override {
+  void evaluate(solvers::Blocks x, Eigen::Ref<Eigen::VectorXd> g) const override {
     const int rows_per = nx * grid_.stride();
     for (int i = 0; i < grid_.intervals(); ++i) {
       g.segment(i * rows_per, rows_per) = interval_defects<Model, double>(
@@ -80,8 +80,8 @@ class CollocationDefects : public nlp::ConstraintBlock {
     }
   }
 
-  std::vector<nlp::Nonzero> sparsity(int k) const override {
-    std::vector<nlp::Nonzero> nz;
+  std::vector<solvers::Nonzero> sparsity(int k) const override {
+    std::vector<solvers::Nonzero> nz;
     const int rows_per = nx * grid_.stride(), pts = grid_.stride() + 1;
     for (int i = 0; i < grid_.intervals(); ++i) {
       for (int r = 0; r < rows_per; ++r) {
@@ -99,7 +99,7 @@ class CollocationDefects : public nlp::ConstraintBlock {
     return nz;
   }
 
-  void jacobian(nlp::Blocks x, int k, Eigen::Ref<Eigen::VectorXd> values) const override {
+  void jacobian(solvers::Blocks x, int k, Eigen::Ref<Eigen::VectorXd> values) const override {
     // Derivative vectors with a compile-time maximum size live on the stack: no allocation per
     // operation (three points of state and input, plus the duration).
     using Derivatives = Eigen::Matrix<double, Eigen::Dynamic, 1, 0, 1 + 3 * (nx + nu), 1>;
@@ -136,7 +136,7 @@ class CollocationDefects : public nlp::ConstraintBlock {
   static int rows_for(const CollocationGrid& g) { return nx * g.stride() * g.intervals(); }
 
   template <class T>
-  Eigen::VectorX<T> gather(nlp::Blocks x, int interval) const {
+  Eigen::VectorX<T> gather(solvers::Blocks x, int interval) const {
     const int pts = grid_.stride() + 1;
     Eigen::VectorX<T> local(pts * (nx + nu));
     for (int j = 0; j < pts; ++j) {

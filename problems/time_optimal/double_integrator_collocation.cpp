@@ -6,6 +6,7 @@
 #include <utility>
 
 #include "mast/dynamics/double_integrator.hpp"
+#include "mast/problems/time_optimal/collocation_layout.hpp"
 
 namespace mast::problems {
 
@@ -13,7 +14,7 @@ namespace {
 
 /// One local solve from the cubic guess over duration T.
 CollocationTransfer solve_from(double x0, double v0, double xf, double vf, double accel_max,
-                               const CollocationGrid& grid, double T, const nlp::Solver& solver) {
+                               const CollocationGrid& grid, double T, const solvers::Solver& solver) {
   using Model = dynamics::DoubleIntegrator1D;
   MinTimeSpec spec;
   spec.initial_state = Eigen::Vector2d(x0, v0);
@@ -24,43 +25,25 @@ CollocationTransfer solve_from(double x0, double v0, double xf, double vf, doubl
   spec.duration_max = 100.0 * T + 10.0;
   spec.grid = grid;
 
-  nlp::Problem problem = min_time_problem<Model>(spec);
+  solvers::Problem problem = min_time_problem<Model>(spec);
   // A dynamically consistent guess: the cubic through both end states over the guessed
   // duration (its input may exceed the bound; the solver projects it).
-  {
-    const int points = grid.points();
-    Eigen::VectorXd states(2 * points), inputs(points);
-    for (int p = 0; p < points; ++p) {
-      const double s = grid.fraction(p);
-      const double h00 = 2 * s * s * s - 3 * s * s + 1, h10 = s * s * s - 2 * s * s + s;
-      const double h01 = -2 * s * s * s + 3 * s * s, h11 = s * s * s - s * s;
-      const double d00 = 6 * s * s - 6 * s, d10 = 3 * s * s - 4 * s + 1;
-      const double d01 = -6 * s * s + 6 * s, d11 = 3 * s * s - 2 * s;
-      const double e00 = 12 * s - 6, e10 = 6 * s - 4, e01 = -12 * s + 6, e11 = 6 * s - 2;
-      states(2 * p) = h00 * x0 + h10 * T * v0 + h01 * xf + h11 * T * vf;
-      states(2 * p + 1) = (d00 * x0 + d10 * T * v0 + d01 * xf + d11 * T * vf) / T;
-      inputs(p) = std::clamp((e00 * x0 + e10 * T * v0 + e01 * xf + e11 * T * vf) / (T * T),
-                             -accel_max, accel_max);
-    }
-    problem.set_initial("states", states);
-    problem.set_initial("inputs", inputs);
-  }
+  CollocationTrajectory guess = cubic_guess(grid, T, Eigen::VectorXd::Constant(1, x0), Eigen::VectorXd::Constant(1, v0),
+                                            Eigen::VectorXd::Constant(1, xf), Eigen::VectorXd::Constant(1, vf));
+  guess.inputs = guess.inputs.cwiseMax(-accel_max).cwiseMin(accel_max);
+  set_initial_trajectory(problem, guess);
   CollocationTransfer out;
   out.result = solver.solve(problem);
   if (out.result.x.size() != problem.num_variables()) return out;
 
-  const Eigen::VectorXd states = problem.block_value("states", out.result.x);
-  out.u = problem.block_value("inputs", out.result.x);
-  out.duration = problem.block_value("duration", out.result.x)(0);
+  const CollocationTrajectory solved = read_trajectory(problem, out.result.x, {}, Model::state_size, Model::input_size);
+  out.duration = solved.duration;
+  out.x = solved.states.col(0);
+  out.v = solved.states.col(1);
+  out.u = solved.inputs.col(0);
   const int points = grid.points();
   out.t.resize(points);
-  out.x.resize(points);
-  out.v.resize(points);
-  for (int p = 0; p < points; ++p) {
-    out.t(p) = grid.fraction(p) * out.duration;
-    out.x(p) = states(2 * p);
-    out.v(p) = states(2 * p + 1);
-  }
+  for (int p = 0; p < points; ++p) out.t(p) = grid.fraction(p) * out.duration;
   // The bang-bang input sits on its bounds except near the switch; take the sign of the first
   // point that is clearly off zero, then the first crossing of zero after it.
   const double threshold = 0.5 * accel_max;
@@ -85,14 +68,14 @@ CollocationTransfer solve_from(double x0, double v0, double xf, double vf, doubl
 CollocationTransfer min_time_by_collocation(double x0, double v0, double xf, double vf,
                                             double accel_max, const CollocationGrid& grid,
                                             const std::string& solver_name,
-                                            const nlp::SolverOptions& options,
+                                            const solvers::SolverOptions& options,
                                             const std::vector<double>& guess_scales) {
   if (!(accel_max > 0) || !std::isfinite(accel_max)) {
     throw std::invalid_argument("accel_max = " + std::to_string(accel_max) +
                                 " must be finite and > 0 (m/s^2)");
   }
   if (guess_scales.empty()) throw std::invalid_argument("guess_scales must not be empty");
-  const auto solver = nlp::make_solver(solver_name, options);
+  const auto solver = solvers::make_solver(solver_name, options);
   // A duration of the right order that knows nothing of the closed form: time to cancel the
   // velocity difference plus time to cover the distance from rest.
   const double base =

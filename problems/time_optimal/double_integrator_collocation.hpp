@@ -12,7 +12,7 @@
 namespace mast::problems {
 
 struct CollocationTransfer {
-  nlp::Result result;
+  solvers::Result result;
   double duration = 0;     // s
   double switch_time = 0;  // s, first sign change of the input (linear between points);
                            // equal to duration when the input never changes sign
@@ -30,7 +30,7 @@ struct CollocationTransfer {
 CollocationTransfer min_time_by_collocation(double x0, double v0, double xf, double vf,
                                             double accel_max, const CollocationGrid& grid,
                                             const std::string& solver = "ipopt",
-                                            const nlp::SolverOptions& options = {},
+                                            const solvers::SolverOptions& options = {},
                                             const std::vector<double>& guess_scales = {0.25, 1.0, 4.0});
 
 }  // namespace mast::problems

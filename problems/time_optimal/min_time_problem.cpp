@@ -6,24 +6,24 @@ namespace mast::problems {
 
 PointStateConstraint::PointStateConstraint(std::string name, std::string states, int point,
                                            Eigen::VectorXd target)
-    : nlp::ConstraintBlock(std::move(name), {std::move(states)},
+    : solvers::ConstraintBlock(std::move(name), {std::move(states)},
                            Eigen::VectorXd::Zero(target.size()), Eigen::VectorXd::Zero(target.size())),
       point_(point),
       target_(std::move(target)) {}
 
-void PointStateConstraint::evaluate(nlp::Blocks x, Eigen::Ref<Eigen::VectorXd> g) const {
+void PointStateConstraint::evaluate(solvers::Blocks x, Eigen::Ref<Eigen::VectorXd> g) const {
   const auto n = target_.size();
   g = x[0].segment(point_ * n, n) - target_;
 }
 
-std::vector<nlp::Nonzero> PointStateConstraint::sparsity(int) const {
-  std::vector<nlp::Nonzero> nz;
+std::vector<solvers::Nonzero> PointStateConstraint::sparsity(int) const {
+  std::vector<solvers::Nonzero> nz;
   const int n = static_cast<int>(target_.size());
   for (int i = 0; i < n; ++i) nz.push_back({i, point_ * n + i});
   return nz;
 }
 
-void PointStateConstraint::jacobian(nlp::Blocks, int, Eigen::Ref<Eigen::VectorXd> values) const {
+void PointStateConstraint::jacobian(solvers::Blocks, int, Eigen::Ref<Eigen::VectorXd> values) const {
   values.setOnes();
 }
 

@@ -8,6 +8,7 @@
 #include <string>
 
 #include "mast/problems/time_optimal/collocation_defects.hpp"
+#include "mast/problems/time_optimal/collocation_layout.hpp"
 #include "mast/solvers/nlp/problem.hpp"
 
 namespace mast::problems {
@@ -24,12 +25,12 @@ struct MinTimeSpec {
 };
 
 /// Rows x_p - target = 0 for one collocation point p of the "states" block.
-class PointStateConstraint : public nlp::ConstraintBlock {
+class PointStateConstraint : public solvers::ConstraintBlock {
  public:
   PointStateConstraint(std::string name, std::string states, int point, Eigen::VectorXd target);
-  void evaluate(nlp::Blocks x, Eigen::Ref<Eigen::VectorXd> g) const override;
-  std::vector<nlp::Nonzero> sparsity(int k) const override;
-  void jacobian(nlp::Blocks x, int k, Eigen::Ref<Eigen::VectorXd> values) const override;
+  void evaluate(solvers::Blocks x, Eigen::Ref<Eigen::VectorXd> g) const override;
+  std::vector<solvers::Nonzero> sparsity(int k) const override;
+  void jacobian(solvers::Blocks x, int k, Eigen::Ref<Eigen::VectorXd> values) const override;
 
  private:
   int point_;
@@ -37,12 +38,12 @@ class PointStateConstraint : public nlp::ConstraintBlock {
 };
 
 /// The objective T, read from the one-entry "duration" block.
-class DurationCost : public nlp::CostTerm {
+class DurationCost : public solvers::CostTerm {
  public:
-  explicit DurationCost(std::string duration) : nlp::CostTerm("minimum_time", {std::move(duration)}) {}
+  explicit DurationCost(std::string duration) : solvers::CostTerm("minimum_time", {std::move(duration)}) {}
   int expected_size(int) const override { return 1; }
-  double evaluate(nlp::Blocks x) const override { return x[0](0); }
-  void gradient(nlp::Blocks, int, Eigen::Ref<Eigen::VectorXd> grad) const override {
+  double evaluate(solvers::Blocks x) const override { return x[0](0); }
+  void gradient(solvers::Blocks, int, Eigen::Ref<Eigen::VectorXd> grad) const override {
     grad.setOnes();
   }
 };
@@ -50,10 +51,11 @@ class DurationCost : public nlp::CostTerm {
 /// Checks sizes and bounds of a spec; throws std::invalid_argument naming the field.
 void validate_min_time_spec(const MinTimeSpec& spec, int state_size, int input_size);
 
-/// The NLP; the initial guess interpolates the states linearly with zero input (clamped to the
-/// input bounds), knowing nothing of the answer.
+/// The NLP, with the blocks of CollocationBlocks{} (read the solution with read_trajectory); the
+/// initial guess interpolates the states linearly with zero input (clamped to the input
+/// bounds), knowing nothing of the answer.
 template <class Model>
-nlp::Problem min_time_problem(const MinTimeSpec& spec) {
+solvers::Problem min_time_problem(const MinTimeSpec& spec) {
   constexpr int nx = Model::state_size, nu = Model::input_size;
   validate_min_time_spec(spec, nx, nu);
   const int points = spec.grid.points();
@@ -64,22 +66,23 @@ nlp::Problem min_time_problem(const MinTimeSpec& spec) {
     states.segment(p * nx, nx) = (1 - s) * spec.initial_state + s * spec.final_state;
     inputs.segment(p * nu, nu) = u0;
   }
-  nlp::Problem problem;
-  nlp::VariableBlock duration{"duration", Eigen::VectorXd::Constant(1, spec.duration_min),
+  const CollocationBlocks b;
+  solvers::Problem problem;
+  solvers::VariableBlock duration{b.duration, Eigen::VectorXd::Constant(1, spec.duration_min),
                               Eigen::VectorXd::Constant(1, spec.duration_max),
                               Eigen::VectorXd::Constant(1, spec.duration_guess)};
   problem.add_variables(std::move(duration));
-  problem.add_variables({"states", Eigen::VectorXd::Constant(points * nx, -nlp::kInf),
-                         Eigen::VectorXd::Constant(points * nx, nlp::kInf), states});
-  problem.add_variables({"inputs", spec.input_lower.replicate(points, 1),
+  problem.add_variables({b.states, Eigen::VectorXd::Constant(points * nx, -solvers::kInf),
+                         Eigen::VectorXd::Constant(points * nx, solvers::kInf), states});
+  problem.add_variables({b.inputs, spec.input_lower.replicate(points, 1),
                          spec.input_upper.replicate(points, 1), inputs});
   problem.add_constraint(
-      std::make_shared<PointStateConstraint>("initial_state", "states", 0, spec.initial_state));
-  problem.add_constraint(std::make_shared<PointStateConstraint>("final_state", "states", points - 1,
+      std::make_shared<PointStateConstraint>("initial_state", b.states, 0, spec.initial_state));
+  problem.add_constraint(std::make_shared<PointStateConstraint>("final_state", b.states, points - 1,
                                                                 spec.final_state));
   problem.add_constraint(
-      std::make_shared<CollocationDefects<Model>>(spec.grid, "duration", "states", "inputs"));
-  problem.add_cost(std::make_shared<DurationCost>("duration"));
+      std::make_shared<CollocationDefects<Model>>(spec.grid, b.duration, b.states, b.inputs));
+  problem.add_cost(std::make_shared<DurationCost>(b.duration));
   return problem;
 }
 

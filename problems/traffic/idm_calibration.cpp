@@ -5,16 +5,10 @@
 #include <memory>
 #include <sstream>
 #include <stdexcept>
+#include "mast/common/text.hpp"
 
 namespace mast::problems {
 namespace {
-
-std::string fmt(double x) {
-  std::ostringstream s;
-  s.precision(10);
-  s << x;
-  return s.str();
-}
 
 [[noreturn]] void fail(const FollowerCase& c, const std::string& what) {
   throw std::invalid_argument("follower case '" + c.name + "': " + what);
@@ -33,7 +27,7 @@ struct HalfSquaredError {
   IdmSimulationOptions simulation;
 
   template <class S>
-  S operator()(const std::vector<nlp::Vec<S>>& x) const {
+  S operator()(const std::vector<solvers::Vec<S>>& x) const {
     IdmVec<S> p(kIdmParameters);
     const S zero = 0.0 * x[0](0);
     for (int j = 0; j < kIdmParameters; ++j) p(j) = zero + fixed(j);
@@ -60,21 +54,21 @@ void validate(const FollowerCase& c) {
   check_size(c.vy, "vy");
   check_size(c.leader_y, "leader_y");
   check_size(c.leader_vy, "leader_vy");
-  if (!(c.length > 0) || !std::isfinite(c.length)) fail(c, "length " + fmt(c.length) + " m is not > 0");
+  if (!(c.length > 0) || !std::isfinite(c.length)) fail(c, "length " + common::shortest(c.length) + " m is not > 0");
   if (!(c.leader_length > 0) || !std::isfinite(c.leader_length))
-    fail(c, "leader_length " + fmt(c.leader_length) + " m is not > 0");
+    fail(c, "leader_length " + common::shortest(c.leader_length) + " m is not > 0");
   for (std::size_t i = 0; i < n; ++i) {
-    if (!std::isfinite(c.t[i])) fail_row(c, i, "t = " + fmt(c.t[i]) + " is not finite");
-    if (!std::isfinite(c.y[i])) fail_row(c, i, "y = " + fmt(c.y[i]) + " m is not finite");
-    if (!std::isfinite(c.vy[i])) fail_row(c, i, "vy = " + fmt(c.vy[i]) + " m/s is not finite");
-    if (c.vy[i] < 0) fail_row(c, i, "vy = " + fmt(c.vy[i]) + " m/s is negative (IDM vehicles do not reverse)");
+    if (!std::isfinite(c.t[i])) fail_row(c, i, "t = " + common::shortest(c.t[i]) + " is not finite");
+    if (!std::isfinite(c.y[i])) fail_row(c, i, "y = " + common::shortest(c.y[i]) + " m is not finite");
+    if (!std::isfinite(c.vy[i])) fail_row(c, i, "vy = " + common::shortest(c.vy[i]) + " m/s is not finite");
+    if (c.vy[i] < 0) fail_row(c, i, "vy = " + common::shortest(c.vy[i]) + " m/s is negative (IDM vehicles do not reverse)");
     if (i > 0 && !(c.t[i] > c.t[i - 1]))
-      fail_row(c, i, "t = " + fmt(c.t[i]) + " s does not increase (row " + std::to_string(i - 1) +
-                         " has " + fmt(c.t[i - 1]) + " s)");
+      fail_row(c, i, "t = " + common::shortest(c.t[i]) + " s does not increase (row " + std::to_string(i - 1) +
+                         " has " + common::shortest(c.t[i - 1]) + " s)");
     const bool ly_nan = std::isnan(c.leader_y[i]), lv_nan = std::isnan(c.leader_vy[i]);
     if (ly_nan != lv_nan)
-      fail_row(c, i, std::string("leader_y = ") + fmt(c.leader_y[i]) + " m and leader_vy = " +
-                         fmt(c.leader_vy[i]) + " m/s: both must be NaN (no leader) or both finite");
+      fail_row(c, i, std::string("leader_y = ") + common::shortest(c.leader_y[i]) + " m and leader_vy = " +
+                         common::shortest(c.leader_vy[i]) + " m/s: both must be NaN (no leader) or both finite");
     if (!ly_nan && (std::isinf(c.leader_y[i]) || std::isinf(c.leader_vy[i])))
       fail_row(c, i, "leader_y or leader_vy is infinite");
   }
@@ -88,7 +82,7 @@ void validate(const std::vector<FollowerCase>& cases) {
 std::vector<FollowerCase> split_into_windows(const FollowerCase& c, double window_s) {
   validate(c);
   if (!(window_s > 0) || !std::isfinite(window_s))
-    fail(c, "window length " + fmt(window_s) + " s must be finite and > 0");
+    fail(c, "window length " + common::shortest(window_s) + " s must be finite and > 0");
   std::vector<std::size_t> starts{0};
   for (std::size_t i = 1; i < c.size(); ++i)
     if (c.t[i] >= c.t[0] + static_cast<double>(starts.size()) * window_s - 1e-9) starts.push_back(i);
@@ -101,7 +95,7 @@ std::vector<FollowerCase> split_into_windows(const FollowerCase& c, double windo
       return std::vector<double>(v.begin() + static_cast<std::ptrdiff_t>(a),
                                  v.begin() + static_cast<std::ptrdiff_t>(b) + 1);
     };
-    w.name = c.name + "[" + fmt(c.t[a]) + ", " + fmt(c.t[b]) + "]";
+    w.name = c.name + "[" + common::shortest(c.t[a]) + ", " + common::shortest(c.t[b]) + "]";
     w.t = slice(c.t);
     w.y = slice(c.y);
     w.vy = slice(c.vy);
@@ -163,7 +157,7 @@ int idm_residual_count(const std::vector<FollowerCase>& cases, IdmObjective obje
 IdmJacobian idm_residual_jacobian(const std::vector<FollowerCase>& cases, const Eigen::VectorXd& p,
                                   const std::vector<int>& columns, IdmObjective objective,
                                   const IdmSimulationOptions& o) {
-  using AD = nlp::AutoDiff;
+  using AD = solvers::AutoDiff;
   const auto nc = static_cast<Eigen::Index>(columns.size());
   IdmVec<AD> pa(kIdmParameters);
   for (int j = 0; j < kIdmParameters; ++j) pa(j) = AD(p(j), Eigen::VectorXd::Zero(nc));
@@ -207,18 +201,18 @@ IdmProblem idm_problem(const std::vector<FollowerCase>& cases, const IdmProblemO
   out.objective = o.objective;
   out.simulation = o.simulation;
   if (!(o.simulation.max_step > 0) || !(o.simulation.gap_floor > 0))
-    throw std::invalid_argument("IDM simulation: max_step " + fmt(o.simulation.max_step) +
-                                " s and gap_floor " + fmt(o.simulation.gap_floor) + " m must be > 0");
+    throw std::invalid_argument("IDM simulation: max_step " + common::shortest(o.simulation.max_step) +
+                                " s and gap_floor " + common::shortest(o.simulation.gap_floor) + " m must be > 0");
   for (int j = 0; j < kIdmParameters; ++j) {
     const std::string name = idm_parameter_label(j);
     const double min_lower = j == minimum_gap ? 0.0 : std::numeric_limits<double>::min();
     if (!(lo(j) >= min_lower) || !(hi(j) >= lo(j)) || !std::isfinite(hi(j)))
-      throw std::invalid_argument("IDM bounds of " + name + ": [" + fmt(lo(j)) + ", " + fmt(hi(j)) +
+      throw std::invalid_argument("IDM bounds of " + name + ": [" + common::shortest(lo(j)) + ", " + common::shortest(hi(j)) +
                                   "] must be finite with " +
                                   (j == minimum_gap ? "0 <= lower" : "0 < lower") + " <= upper");
     if (!(start(j) >= lo(j) && start(j) <= hi(j)))
-      throw std::invalid_argument("IDM start of " + name + " = " + fmt(start(j)) +
-                                  " is outside its bounds [" + fmt(lo(j)) + ", " + fmt(hi(j)) + "]");
+      throw std::invalid_argument("IDM start of " + name + " = " + common::shortest(start(j)) +
+                                  " is outside its bounds [" + common::shortest(lo(j)) + ", " + common::shortest(hi(j)) + "]");
     if (o.free[static_cast<std::size_t>(j)]) out.free.push_back(j);
   }
   if (out.free.empty()) throw std::invalid_argument("IDM calibration: no free parameter");
@@ -231,7 +225,7 @@ IdmProblem idm_problem(const std::vector<FollowerCase>& cases, const IdmProblemO
     for (const FollowerCase& c : cases)
       for (std::size_t i = 1; i < c.size(); ++i)
         if (c.has_leader(i) && !(c.observed_gap(i) > 0))
-          fail_row(c, i, "observed gap " + fmt(c.observed_gap(i)) +
+          fail_row(c, i, "observed gap " + common::shortest(c.observed_gap(i)) +
                              " m is not > 0; the log-gap objective needs positive gaps");
   out.fixed = start;
   // Scale each free parameter by the norm of its residual-Jacobian column at the start, so the
@@ -249,7 +243,7 @@ IdmProblem idm_problem(const std::vector<FollowerCase>& cases, const IdmProblemO
     xu(k) = hi(out.free[static_cast<std::size_t>(k)]) / out.scale(k);
   }
   out.problem.add_variables({IdmProblem::kBlock, xl, xu, out.variables(start)});
-  out.problem.add_cost(nlp::autodiff_cost(
+  out.problem.add_cost(solvers::autodiff_cost(
       std::string("half_squared_") + to_string(o.objective) + "_error",
       {{IdmProblem::kBlock, static_cast<int>(nf)}},
       HalfSquaredError{std::make_shared<const std::vector<FollowerCase>>(cases), out.free, out.fixed,

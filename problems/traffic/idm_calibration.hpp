@@ -244,7 +244,7 @@ struct IdmProblemOptions {
 /// scale .* variable, scale = 1 / (norm of the residual-Jacobian column at the start), 1 for a
 /// column of zeros), cost "half_squared_<objective>_error" = (1/2) sum r^2.
 struct IdmProblem {
-  nlp::Problem problem;
+  solvers::Problem problem;
   std::vector<int> free;       // indices of the free parameters, ascending
   Eigen::VectorXd fixed;       // all 5 parameters; the free entries hold the start
   Eigen::VectorXd scale;       // one per free parameter

@@ -8,6 +8,8 @@
 
 #include "mast/dynamics/integrators/rk4.hpp"
 #include "mast/solvers/nlp/autodiff.hpp"
+#include "mast/common/text.hpp"
+#include "mast/common/assert.hpp"
 
 namespace mast::problems {
 namespace {
@@ -48,9 +50,8 @@ struct StepWeights {
 TrafficParameter traffic_parameter(const std::string& name) {
   for (int i = 0; i < kTrafficParameters; ++i)
     if (name == kTrafficParameterNames[static_cast<std::size_t>(i)]) return static_cast<TrafficParameter>(i);
-  std::string known;
-  for (const char* n : kTrafficParameterNames) known += (known.empty() ? "" : ", ") + std::string(n);
-  throw std::invalid_argument("unknown traffic parameter '" + name + "' (known: " + known + ")");
+  const std::vector<std::string> known(kTrafficParameterNames.begin(), kTrafficParameterNames.end());
+  throw std::invalid_argument("unknown traffic parameter '" + name + "' (known: " + common::join(known) + ")");
 }
 
 Eigen::VectorXd TrafficParameterValues::as_vector() const {
@@ -187,9 +188,9 @@ SimulatedPositions<Scalar> simulate_identification_case(
 template SimulatedPositions<double> simulate_identification_case<double>(
     const IdentificationCase&, const traffic::LaneLessGains<double>&, const double&,
     const Eigen::VectorXd&);
-template SimulatedPositions<nlp::AutoDiff> simulate_identification_case<nlp::AutoDiff>(
-    const IdentificationCase&, const traffic::LaneLessGains<nlp::AutoDiff>&, const nlp::AutoDiff&,
-    const Eigen::Matrix<nlp::AutoDiff, Eigen::Dynamic, 1>&);
+template SimulatedPositions<solvers::AutoDiff> simulate_identification_case<solvers::AutoDiff>(
+    const IdentificationCase&, const traffic::LaneLessGains<solvers::AutoDiff>&, const solvers::AutoDiff&,
+    const Eigen::Matrix<solvers::AutoDiff, Eigen::Dynamic, 1>&);
 template SimulatedPositions<BoundedAutoDiff> simulate_identification_case<BoundedAutoDiff>(
     const IdentificationCase&, const traffic::LaneLessGains<BoundedAutoDiff>&, const BoundedAutoDiff&,
     const Eigen::Matrix<BoundedAutoDiff, Eigen::Dynamic, 1>&);
@@ -265,9 +266,9 @@ Eigen::Matrix<Scalar, Eigen::Dynamic, 1> identification_residuals(
 template Eigen::VectorXd identification_residuals<double>(const std::vector<IdentificationCase>&,
                                                           const IdentificationSetup&,
                                                           const Eigen::VectorXd&);
-template Eigen::Matrix<nlp::AutoDiff, Eigen::Dynamic, 1> identification_residuals<nlp::AutoDiff>(
+template Eigen::Matrix<solvers::AutoDiff, Eigen::Dynamic, 1> identification_residuals<solvers::AutoDiff>(
     const std::vector<IdentificationCase>&, const IdentificationSetup&,
-    const Eigen::Matrix<nlp::AutoDiff, Eigen::Dynamic, 1>&);
+    const Eigen::Matrix<solvers::AutoDiff, Eigen::Dynamic, 1>&);
 template Eigen::Matrix<BoundedAutoDiff, Eigen::Dynamic, 1> identification_residuals<BoundedAutoDiff>(
     const std::vector<IdentificationCase>&, const IdentificationSetup&,
     const Eigen::Matrix<BoundedAutoDiff, Eigen::Dynamic, 1>&);
@@ -294,10 +295,9 @@ Eigen::MatrixXd jacobian_with(const std::vector<IdentificationCase>& cases, cons
     if (residuals != nullptr) (*residuals)(i) = r(i).value();
     // Every residual is built from sized scalars; another size is a bug that would silently
     // zero a row of the gradient and of J^T J.
-    if (r(i).derivatives().size() != n)
-      throw std::logic_error("identification: residual " + std::to_string(i) + " carries " +
-                             std::to_string(r(i).derivatives().size()) + " derivatives, expected " +
-                             std::to_string(n));
+    MAST_ASSERT(r(i).derivatives().size() == n,
+                "identification: residual " + std::to_string(i) + " carries " +
+                    std::to_string(r(i).derivatives().size()) + " derivatives, expected " + std::to_string(n));
     J.row(i) = r(i).derivatives().transpose();
   }
   return J;
@@ -310,7 +310,7 @@ Eigen::MatrixXd identification_jacobian(const std::vector<IdentificationCase>& c
                                         Eigen::VectorXd* residuals) {
   if (theta.size() <= kSmallDerivatives) return jacobian_with<SmallAutoDiff>(cases, s, theta, residuals);
   return theta.size() <= kBoundedDerivatives ? jacobian_with<BoundedAutoDiff>(cases, s, theta, residuals)
-                                             : jacobian_with<nlp::AutoDiff>(cases, s, theta, residuals);
+                                             : jacobian_with<solvers::AutoDiff>(cases, s, theta, residuals);
 }
 
 namespace {
@@ -318,21 +318,21 @@ namespace {
 // 1/2 |r|^2 with the gradient J^T r from one forward-mode pass (derivative vectors on the stack
 // for up to kBoundedDerivatives unknowns: the simulation runs thousands of scalar operations,
 // and heap-allocated derivative vectors made the gradient several times slower).
-class SquaredError final : public nlp::CostTerm {
+class SquaredError final : public solvers::CostTerm {
  public:
   SquaredError(std::shared_ptr<const std::vector<IdentificationCase>> cases,
                std::shared_ptr<const IdentificationSetup> setup, Eigen::VectorXd scale)
-      : nlp::CostTerm("squared_position_error", {"scaled_theta"}), cases_(std::move(cases)),
+      : solvers::CostTerm("squared_position_error", {"scaled_theta"}), cases_(std::move(cases)),
         setup_(std::move(setup)), scale_(std::move(scale)) {}
 
   int expected_size(int) const override { return static_cast<int>(scale_.size()); }
 
-  double evaluate(nlp::Blocks x) const override {
+  double evaluate(solvers::Blocks x) const override {
     const Eigen::VectorXd theta = scale_.cwiseProduct(x[0]);
     return 0.5 * identification_residuals<double>(*cases_, *setup_, theta).squaredNorm();
   }
 
-  void gradient(nlp::Blocks x, int, Eigen::Ref<Eigen::VectorXd> grad) const override {
+  void gradient(solvers::Blocks x, int, Eigen::Ref<Eigen::VectorXd> grad) const override {
     std::lock_guard<std::mutex> lock(cache_mutex_);
     update(x);
     grad = scale_.cwiseProduct(J_.transpose() * r_);
@@ -343,7 +343,7 @@ class SquaredError final : public nlp::CostTerm {
   // where its limited-memory approximation took thousands (the initial states and the gains
   // are strongly correlated).
   bool has_hessian() const override { return true; }
-  void hessian(nlp::Blocks x, Eigen::Ref<Eigen::MatrixXd> h) const override {
+  void hessian(solvers::Blocks x, Eigen::Ref<Eigen::MatrixXd> h) const override {
     std::lock_guard<std::mutex> lock(cache_mutex_);
     update(x);
     const Eigen::MatrixXd Js = J_ * scale_.asDiagonal();
@@ -352,7 +352,7 @@ class SquaredError final : public nlp::CostTerm {
 
  private:
   // Ipopt asks for the gradient and the Hessian at the same point: one forward pass serves both.
-  void update(nlp::Blocks x) const {
+  void update(solvers::Blocks x) const {
     const Eigen::VectorXd theta = scale_.cwiseProduct(x[0]);
     if (has_cache_ && theta == theta_) return;
     J_ = identification_jacobian(*cases_, *setup_, theta, &r_);
@@ -386,7 +386,7 @@ LaneLessIdentificationProblem lane_less_identification_problem(
   const int n = theta_size(cases, s);
   if (n == 0) throw std::invalid_argument("identification: nothing to estimate (no free parameter, initial states fixed)");
   if (theta0.size() != n) throw std::invalid_argument("identification: start has the wrong size");
-  Eigen::VectorXd lo = Eigen::VectorXd::Constant(n, -nlp::kInf), hi = Eigen::VectorXd::Constant(n, nlp::kInf);
+  Eigen::VectorXd lo = Eigen::VectorXd::Constant(n, -solvers::kInf), hi = Eigen::VectorXd::Constant(n, solvers::kInf);
   for (std::size_t q = 0; q < s.free.size(); ++q) {
     const auto i = static_cast<std::size_t>(s.free[q]);
     lo(static_cast<Eigen::Index>(q)) = s.lower[i];

@@ -105,7 +105,7 @@ Eigen::VectorXd theta_start(const std::vector<IdentificationCase>& cases,
                             const IdentificationSetup& s);
 
 /// Forward-mode scalar with derivative vectors on the stack, for up to kBoundedDerivatives
-/// unknowns (nlp::AutoDiff beyond).
+/// unknowns (solvers::AutoDiff beyond).
 inline constexpr int kBoundedDerivatives = 48;
 template <int Max>
 using BoundedAutoDiffOf = Eigen::AutoDiffScalar<Eigen::Matrix<double, Eigen::Dynamic, 1, 0, Max, 1>>;
@@ -128,7 +128,7 @@ Eigen::MatrixXd identification_jacobian(const std::vector<IdentificationCase>& c
 /// The NLP: variable block "scaled_theta" (theta = scale .* variables, scale from the residual
 /// Jacobian's column norms at the start), cost "squared_position_error" (1/2 sum r^2).
 struct LaneLessIdentificationProblem {
-  nlp::Problem problem;
+  solvers::Problem problem;
   Eigen::VectorXd scale;
   Eigen::VectorXd theta(const Eigen::VectorXd& x) const { return scale.cwiseProduct(x); }
 };

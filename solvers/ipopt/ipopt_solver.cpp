@@ -10,7 +10,7 @@
 #include <sstream>
 #include <string>
 
-namespace mast::nlp {
+namespace mast::solvers {
 
 namespace {
 
@@ -190,45 +190,45 @@ Mapped map_status(Ipopt::ApplicationReturnStatus code) {
   using A = Ipopt::ApplicationReturnStatus;
   switch (code) {
     case A::Solve_Succeeded:
-      return {Status::Solved, "optimal solution found"};
+      return {Status::solved, "optimal solution found"};
     case A::Solved_To_Acceptable_Level:
-      return {Status::Acceptable, "solved to acceptable level"};
+      return {Status::acceptable, "solved to acceptable level"};
     case A::Infeasible_Problem_Detected:
-      return {Status::Infeasible, "converged to a point of local infeasibility"};
+      return {Status::infeasible, "converged to a point of local infeasibility"};
     case A::Search_Direction_Becomes_Too_Small:
-      return {Status::NumericalError, "search direction became too small"};
+      return {Status::numerical_error, "search direction became too small"};
     case A::Diverging_Iterates:
-      return {Status::Diverging, "iterates diverging"};
+      return {Status::diverging, "iterates diverging"};
     case A::User_Requested_Stop:
-      return {Status::Interrupted, "stopped by the user callback"};
+      return {Status::interrupted, "stopped by the user callback"};
     case A::Feasible_Point_Found:
-      return {Status::Acceptable, "feasible point found"};
+      return {Status::acceptable, "feasible point found"};
     case A::Maximum_Iterations_Exceeded:
-      return {Status::MaxIterations, "maximum number of iterations exceeded"};
+      return {Status::max_iterations, "maximum number of iterations exceeded"};
     case A::Restoration_Failed:
-      return {Status::NumericalError, "restoration phase failed"};
+      return {Status::numerical_error, "restoration phase failed"};
     case A::Error_In_Step_Computation:
-      return {Status::NumericalError, "error in step computation"};
+      return {Status::numerical_error, "error in step computation"};
     case A::Maximum_CpuTime_Exceeded:
-      return {Status::MaxTime, "maximum CPU time exceeded"};
+      return {Status::max_time, "maximum CPU time exceeded"};
     case A::Not_Enough_Degrees_Of_Freedom:
-      return {Status::InvalidProblem, "not enough degrees of freedom"};
+      return {Status::invalid_problem, "not enough degrees of freedom"};
     case A::Invalid_Problem_Definition:
-      return {Status::InvalidProblem, "invalid problem definition"};
+      return {Status::invalid_problem, "invalid problem definition"};
     case A::Invalid_Option:
-      return {Status::InvalidProblem, "invalid option"};
+      return {Status::invalid_problem, "invalid option"};
     case A::Invalid_Number_Detected:
-      return {Status::NumericalError, "invalid number (NaN or Inf) in a problem function"};
+      return {Status::numerical_error, "invalid number (NaN or Inf) in a problem function"};
     case A::Unrecoverable_Exception:
-      return {Status::Failed, "unrecoverable exception"};
+      return {Status::failed, "unrecoverable exception"};
     case A::NonIpopt_Exception_Thrown:
-      return {Status::Failed, "non-Ipopt exception thrown"};
+      return {Status::failed, "non-Ipopt exception thrown"};
     case A::Insufficient_Memory:
-      return {Status::Failed, "insufficient memory"};
+      return {Status::failed, "insufficient memory"};
     case A::Internal_Error:
-      return {Status::Failed, "internal error"};
+      return {Status::failed, "internal error"};
   }
-  return {Status::Failed, "unknown Ipopt return status"};
+  return {Status::failed, "unknown Ipopt return status"};
 }
 
 std::string ipopt_error(const char* what, const std::string& detail) {
@@ -260,7 +260,7 @@ Result IpoptSolver::do_solve(const Problem& problem) const {
   if (o.print_level == 0) ok = ok && opts->SetStringValue("sb", "yes");  // no banner
   if (std::isfinite(o.max_time_s)) ok = ok && opts->SetNumericValue("max_cpu_time", o.max_time_s);
   if (!ok) {
-    result.status = Status::InvalidProblem;
+    result.status = Status::invalid_problem;
     result.message =
         "Ipopt rejected an option (tolerance, constraint_tolerance, max_iterations, "
         "print_level or max_time_s out of range)";
@@ -273,7 +273,7 @@ Result IpoptSolver::do_solve(const Problem& problem) const {
   Ipopt::ApplicationReturnStatus code = app->Initialize(no_options_file);
   if (code != Ipopt::Solve_Succeeded) {
     const Mapped m = map_status(code);
-    result.status = Status::Failed;
+    result.status = Status::failed;
     result.solver_code = static_cast<int>(code);
     result.solver_message = ipopt_error("initialisation failed", m.message);
     return result;
@@ -297,16 +297,16 @@ Result IpoptSolver::do_solve(const Problem& problem) const {
 
   switch (tnlp->stop()) {
     case StopReason::CallbackError:
-      result.status = Status::Failed;
+      result.status = Status::failed;
       result.message = "a problem callback threw: " + tnlp->error();
       break;
     case StopReason::Evaluations:
-      result.status = Status::MaxEvaluations;
+      result.status = Status::max_evaluations;
       result.message = "stopped after " + std::to_string(tnlp->evaluations()) +
                        " objective evaluations (max_evaluations)";
       break;
     case StopReason::Time:
-      result.status = Status::MaxTime;
+      result.status = Status::max_time;
       result.message = "stopped at the wall-clock limit max_time_s";
       break;
     case StopReason::None:
@@ -315,4 +315,4 @@ Result IpoptSolver::do_solve(const Problem& problem) const {
   return result;
 }
 
-}  // namespace mast::nlp
+}  // namespace mast::solvers

@@ -2,7 +2,7 @@
 // Ipopt back-end (interior point, limited-memory Hessian). Ipopt headers stay in the .cpp.
 #include "mast/solvers/nlp/solver.hpp"
 
-namespace mast::nlp {
+namespace mast::solvers {
 
 class IpoptSolver final : public Solver {
  public:
@@ -12,4 +12,4 @@ class IpoptSolver final : public Solver {
   Result do_solve(const Problem& problem) const override;
 };
 
-}  // namespace mast::nlp
+}  // namespace mast::solvers

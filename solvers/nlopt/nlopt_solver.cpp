@@ -12,27 +12,27 @@
 #include <string>
 #include <vector>
 
-namespace mast::nlp {
+namespace mast::solvers {
 
 namespace {
 
 nlopt_algorithm algorithm_of(NloptMethod method) {
   switch (method) {
-    case NloptMethod::Slsqp:
+    case NloptMethod::slsqp:
       return NLOPT_LD_SLSQP;
-    case NloptMethod::Mma:
+    case NloptMethod::mma:
       return NLOPT_LD_MMA;
-    case NloptMethod::Ccsaq:
+    case NloptMethod::ccsaq:
       return NLOPT_LD_CCSAQ;
-    case NloptMethod::Cobyla:
+    case NloptMethod::cobyla:
       return NLOPT_LN_COBYLA;
-    case NloptMethod::Bobyqa:
+    case NloptMethod::bobyqa:
       return NLOPT_LN_BOBYQA;
-    case NloptMethod::Isres:
+    case NloptMethod::isres:
       return NLOPT_GN_ISRES;
-    case NloptMethod::DirectL:
+    case NloptMethod::direct_l:
       return NLOPT_GN_DIRECT_L;
-    case NloptMethod::Crs2:
+    case NloptMethod::crs2:
       return NLOPT_GN_CRS2_LM;
   }
   return NLOPT_LD_SLSQP;
@@ -168,23 +168,23 @@ Mapped map_result(nlopt_result code, bool global) {
     case NLOPT_STOPVAL_REACHED:
     case NLOPT_FTOL_REACHED:
     case NLOPT_XTOL_REACHED:
-      return {Status::Solved, name};
+      return {Status::solved, name};
     case NLOPT_MAXEVAL_REACHED:
-      return {global ? Status::Acceptable : Status::MaxEvaluations,
+      return {global ? Status::acceptable : Status::max_evaluations,
               name + (global ? " (the evaluation budget is how a global method stops)" : "")};
     case NLOPT_MAXTIME_REACHED:
-      return {global ? Status::Acceptable : Status::MaxTime,
+      return {global ? Status::acceptable : Status::max_time,
               name + (global ? " (the time budget is how a global method stops)" : "")};
     case NLOPT_ROUNDOFF_LIMITED:
-      return {Status::Acceptable, name + " (round-off limited further progress)"};
+      return {Status::acceptable, name + " (round-off limited further progress)"};
     case NLOPT_FORCED_STOP:
-      return {Status::Interrupted, name};
+      return {Status::interrupted, name};
     case NLOPT_INVALID_ARGS:
-      return {Status::InvalidProblem, name};
+      return {Status::invalid_problem, name};
     case NLOPT_OUT_OF_MEMORY:
     case NLOPT_FAILURE:
     default:
-      return {Status::Failed, name};
+      return {Status::failed, name};
   }
 }
 
@@ -196,21 +196,21 @@ struct OptDeleter {
 
 std::string_view nlopt_method_name(NloptMethod method) {
   switch (method) {
-    case NloptMethod::Slsqp:
+    case NloptMethod::slsqp:
       return "nlopt-slsqp";
-    case NloptMethod::Mma:
+    case NloptMethod::mma:
       return "nlopt-mma";
-    case NloptMethod::Ccsaq:
+    case NloptMethod::ccsaq:
       return "nlopt-ccsaq";
-    case NloptMethod::Cobyla:
+    case NloptMethod::cobyla:
       return "nlopt-cobyla";
-    case NloptMethod::Bobyqa:
+    case NloptMethod::bobyqa:
       return "nlopt-bobyqa";
-    case NloptMethod::Isres:
+    case NloptMethod::isres:
       return "nlopt-isres";
-    case NloptMethod::DirectL:
+    case NloptMethod::direct_l:
       return "nlopt-direct";
-    case NloptMethod::Crs2:
+    case NloptMethod::crs2:
       return "nlopt-crs2";
   }
   return "nlopt-?";
@@ -218,19 +218,19 @@ std::string_view nlopt_method_name(NloptMethod method) {
 
 Capabilities nlopt_capabilities(NloptMethod method) {
   switch (method) {
-    case NloptMethod::Slsqp:
+    case NloptMethod::slsqp:
       return {true, false, true, true, false};
-    case NloptMethod::Mma:
-    case NloptMethod::Ccsaq:
+    case NloptMethod::mma:
+    case NloptMethod::ccsaq:
       return {true, false, true, false, false};
-    case NloptMethod::Cobyla:
+    case NloptMethod::cobyla:
       return {false, false, true, true, false};
-    case NloptMethod::Bobyqa:
+    case NloptMethod::bobyqa:
       return {false, false, false, false, false};
-    case NloptMethod::Isres:
+    case NloptMethod::isres:
       return {false, true, true, true, true};
-    case NloptMethod::DirectL:
-    case NloptMethod::Crs2:
+    case NloptMethod::direct_l:
+    case NloptMethod::crs2:
       return {false, true, false, false, true};
   }
   return {};
@@ -248,7 +248,7 @@ Result NloptSolver::do_solve(const Problem& problem) const {
   std::unique_ptr<nlopt_opt_s, OptDeleter> opt(
       nlopt_create(algorithm_of(method_), static_cast<unsigned>(n)));
   if (!opt) {
-    result.status = Status::Failed;
+    result.status = Status::failed;
     result.message = "nlopt_create failed";
     return result;
   }
@@ -307,7 +307,7 @@ Result NloptSolver::do_solve(const Problem& problem) const {
   if (const char* err = nlopt_get_errmsg(opt.get()); err != nullptr && *err != '\0')
     result.solver_message += std::string(": ") + err;
   if (!evaluator.error().empty()) {
-    result.status = Status::Failed;
+    result.status = Status::failed;
     result.message = "a problem callback threw: " + evaluator.error();
   }
   result.x = std::move(x);
@@ -316,4 +316,4 @@ Result NloptSolver::do_solve(const Problem& problem) const {
   return result;
 }
 
-}  // namespace mast::nlp
+}  // namespace mast::solvers

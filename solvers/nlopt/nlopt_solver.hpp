@@ -10,17 +10,17 @@
 
 #include "mast/solvers/nlp/solver.hpp"
 
-namespace mast::nlp {
+namespace mast::solvers {
 
 enum class NloptMethod {
-  Slsqp,    ///< LD_SLSQP: local, gradients, inequalities and equalities
-  Mma,      ///< LD_MMA: local, gradients, inequalities only
-  Ccsaq,    ///< LD_CCSAQ: local, gradients, inequalities only
-  Cobyla,   ///< LN_COBYLA: local, derivative-free, inequalities and equalities
-  Bobyqa,   ///< LN_BOBYQA: local, derivative-free, variable bounds only
-  Isres,    ///< GN_ISRES: global, stochastic, finite bounds, inequalities and equalities
-  DirectL,  ///< GN_DIRECT_L: global, deterministic, finite bounds only
-  Crs2,     ///< GN_CRS2_LM: global, stochastic, finite bounds only
+  slsqp,    ///< LD_SLSQP: local, gradients, inequalities and equalities
+  mma,      ///< LD_MMA: local, gradients, inequalities only
+  ccsaq,    ///< LD_CCSAQ: local, gradients, inequalities only
+  cobyla,   ///< LN_COBYLA: local, derivative-free, inequalities and equalities
+  bobyqa,   ///< LN_BOBYQA: local, derivative-free, variable bounds only
+  isres,    ///< GN_ISRES: global, stochastic, finite bounds, inequalities and equalities
+  direct_l,  ///< GN_DIRECT_L: global, deterministic, finite bounds only
+  crs2,     ///< GN_CRS2_LM: global, stochastic, finite bounds only
 };
 
 /// The factory name, e.g. "nlopt-slsqp".
@@ -37,4 +37,4 @@ class NloptSolver final : public Solver {
   NloptMethod method_;
 };
 
-}  // namespace mast::nlp
+}  // namespace mast::solvers

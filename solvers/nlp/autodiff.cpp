@@ -1,6 +1,6 @@
 #include "mast/solvers/nlp/autodiff.hpp"
 
-namespace mast::nlp::detail {
+namespace mast::solvers::detail {
 
 void check_block_sizes(const std::string& owner, const std::vector<int>& sizes, Blocks x) {
   if (x.size() != sizes.size())
@@ -14,4 +14,4 @@ void check_block_sizes(const std::string& owner, const std::vector<int>& sizes, 
   }
 }
 
-}  // namespace mast::nlp::detail
+}  // namespace mast::solvers::detail

@@ -4,7 +4,7 @@
 //
 //   struct Circle {  // g(x) = x0^2 + x1^2
 //     template <class T>
-//     void operator()(const std::vector<mast::nlp::Vec<T>>& x, mast::nlp::Vec<T>& g) const {
+//     void operator()(const std::vector<mast::solvers::Vec<T>>& x, mast::solvers::Vec<T>& g) const {
 //       g[0] = x[0][0] * x[0][0] + x[0][1] * x[0][1];
 //     }
 //   };
@@ -25,7 +25,7 @@
 #include <utility>
 #include <vector>
 
-namespace mast::nlp {
+namespace mast::solvers {
 
 template <class T>
 using Vec = Eigen::Matrix<T, Eigen::Dynamic, 1>;
@@ -187,4 +187,4 @@ std::shared_ptr<AutoDiffCost<F>> autodiff_cost(std::string name, std::vector<Blo
   return std::make_shared<AutoDiffCost<F>>(std::move(name), std::move(touched), std::move(f));
 }
 
-}  // namespace mast::nlp
+}  // namespace mast::solvers

@@ -2,7 +2,7 @@
 
 #include <utility>
 
-namespace mast::nlp {
+namespace mast::solvers {
 
 VariableBlock variables(std::string name, Eigen::VectorXd initial, double lower, double upper) {
   const Eigen::Index n = initial.size();
@@ -29,4 +29,4 @@ std::vector<Nonzero> dense_pattern(int rows, int cols) {
   return pattern;
 }
 
-}  // namespace mast::nlp
+}  // namespace mast::solvers

@@ -8,7 +8,7 @@
 #include <string>
 #include <vector>
 
-namespace mast::nlp {
+namespace mast::solvers {
 
 inline constexpr double kInf = std::numeric_limits<double>::infinity();
 
@@ -99,4 +99,4 @@ class CostTerm {
 /// Every (row, col) of a rows x cols block: a structural statement that all entries may be nonzero.
 std::vector<Nonzero> dense_pattern(int rows, int cols);
 
-}  // namespace mast::nlp
+}  // namespace mast::solvers

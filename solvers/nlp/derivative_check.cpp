@@ -6,7 +6,7 @@
 #include <stdexcept>
 #include <type_traits>
 
-namespace mast::nlp {
+namespace mast::solvers {
 
 namespace {
 
@@ -147,4 +147,4 @@ DerivativeReport check_derivatives(const Problem& problem, Eigen::Ref<const Eige
   return report;
 }
 
-}  // namespace mast::nlp
+}  // namespace mast::solvers

@@ -7,7 +7,7 @@
 
 #include "mast/solvers/nlp/problem.hpp"
 
-namespace mast::nlp {
+namespace mast::solvers {
 
 struct DerivativeCheckOptions {
   double step = 1e-6;                ///< central-difference step h = step * max(1, |x_j|)
@@ -41,4 +41,4 @@ struct DerivativeReport {
 DerivativeReport check_derivatives(const Problem& problem, Eigen::Ref<const Eigen::VectorXd> x,
                                    const DerivativeCheckOptions& options = {});
 
-}  // namespace mast::nlp
+}  // namespace mast::solvers

@@ -11,7 +11,7 @@
 
 #include "mast/solvers/nlp/blocks.hpp"
 
-namespace mast::nlp {
+namespace mast::solvers {
 
 class FunctionCost : public CostTerm {
  public:
@@ -39,4 +39,4 @@ class FunctionCost : public CostTerm {
   Function f_;
 };
 
-}  // namespace mast::nlp
+}  // namespace mast::solvers

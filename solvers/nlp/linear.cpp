@@ -3,7 +3,7 @@
 #include <stdexcept>
 #include <utility>
 
-namespace mast::nlp {
+namespace mast::solvers {
 
 LinearConstraint::LinearConstraint(std::string name, std::vector<std::string> touched,
                                    std::vector<Eigen::SparseMatrix<double>> a,
@@ -65,4 +65,4 @@ void LinearCost::gradient(Blocks /*x*/, int /*k*/, Eigen::Ref<Eigen::VectorXd> g
   grad = c_;
 }
 
-}  // namespace mast::nlp
+}  // namespace mast::solvers

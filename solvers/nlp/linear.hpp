@@ -6,7 +6,7 @@
 
 #include "mast/solvers/nlp/blocks.hpp"
 
-namespace mast::nlp {
+namespace mast::solvers {
 
 /// lower <= sum_k A_k x_k <= upper. Every stored entry of A_k is structural, explicit zeros
 /// included, so a coefficient that is zero today may change without changing the structure.
@@ -41,4 +41,4 @@ class LinearCost final : public CostTerm {
   Eigen::VectorXd c_;
 };
 
-}  // namespace mast::nlp
+}  // namespace mast::solvers

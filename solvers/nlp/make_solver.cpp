@@ -4,14 +4,15 @@
 #include "mast/solvers/ipopt/ipopt_solver.hpp"
 #include "mast/solvers/nlopt/nlopt_solver.hpp"
 #include "mast/solvers/nlp/solver.hpp"
+#include "mast/common/text.hpp"
 
-namespace mast::nlp {
+namespace mast::solvers {
 
 namespace {
 
-constexpr std::array kNloptMethods = {NloptMethod::Slsqp,   NloptMethod::Mma,    NloptMethod::Ccsaq,
-                                      NloptMethod::Cobyla,  NloptMethod::Bobyqa, NloptMethod::Isres,
-                                      NloptMethod::DirectL, NloptMethod::Crs2};
+constexpr std::array kNloptMethods = {NloptMethod::slsqp,   NloptMethod::mma,    NloptMethod::ccsaq,
+                                      NloptMethod::cobyla,  NloptMethod::bobyqa, NloptMethod::isres,
+                                      NloptMethod::direct_l, NloptMethod::crs2};
 
 }  // namespace
 
@@ -25,10 +26,8 @@ std::unique_ptr<Solver> make_solver(std::string_view name, SolverOptions options
   if (name == "ipopt") return std::make_unique<IpoptSolver>(options);
   for (const NloptMethod m : kNloptMethods)
     if (name == nlopt_method_name(m)) return std::make_unique<NloptSolver>(m, options);
-  std::string known;
-  for (const std::string& n : solver_names()) known += (known.empty() ? "" : ", ") + n;
   throw std::invalid_argument("unknown solver '" + std::string(name) +
-                              "'; known solvers: " + known);
+                              "'; known solvers: " + common::join(solver_names()));
 }
 
-}  // namespace mast::nlp
+}  // namespace mast::solvers

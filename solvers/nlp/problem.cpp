@@ -8,8 +8,10 @@
 #include <stdexcept>
 #include <unordered_map>
 #include <utility>
+#include "mast/common/text.hpp"
+#include "mast/common/assert.hpp"
 
-namespace mast::nlp {
+namespace mast::solvers {
 
 struct Problem::Layout {
   int n = 0;
@@ -27,12 +29,6 @@ struct Problem::Layout {
 };
 
 namespace {
-
-std::string num(double v) {
-  std::ostringstream os;
-  os << std::setprecision(12) << v;
-  return os.str();
-}
 
 [[noreturn]] void fail(const std::string& message) { throw std::invalid_argument(message); }
 
@@ -57,10 +53,10 @@ void check_bounds(const std::string& owner, const Eigen::VectorXd& lower,
     if (std::isnan(lower[i]) || std::isnan(upper[i]))
       fail(owner + ": bound at index " + std::to_string(i) + " is NaN");
     if (lower[i] > upper[i])
-      fail(owner + ": lower bound " + num(lower[i]) + " > upper bound " + num(upper[i]) +
+      fail(owner + ": lower bound " + common::shortest(lower[i]) + " > upper bound " + common::shortest(upper[i]) +
            " at index " + std::to_string(i));
     if (lower[i] == upper[i] && std::isinf(lower[i]))
-      fail(owner + ": lower == upper == " + num(lower[i]) + " at index " + std::to_string(i) +
+      fail(owner + ": lower == upper == " + common::shortest(lower[i]) + " at index " + std::to_string(i) +
            " cannot be met");
   }
 }
@@ -93,8 +89,8 @@ std::shared_ptr<const Problem::Layout> build_layout(
       if (!std::isfinite(v.initial[i]))
         fail(owner + ": initial value at index " + std::to_string(i) + " is not finite");
       if (v.initial[i] < v.lower[i] || v.initial[i] > v.upper[i])
-        fail(owner + ": initial value " + num(v.initial[i]) + " at index " + std::to_string(i) +
-             " is outside [" + num(v.lower[i]) + ", " + num(v.upper[i]) + "]");
+        fail(owner + ": initial value " + common::shortest(v.initial[i]) + " at index " + std::to_string(i) +
+             " is outside [" + common::shortest(v.lower[i]) + ", " + common::shortest(v.upper[i]) + "]");
     }
     L->var_index.emplace(v.name, static_cast<int>(b));
     L->var_offset.push_back(L->n);
@@ -336,8 +332,7 @@ bool Problem::has_cost_hessian() const {
 }
 
 void Problem::cost_hessian(Eigen::Ref<const Eigen::VectorXd> x, Eigen::Ref<Eigen::MatrixXd> h) const {
-  if (!has_cost_hessian())
-    throw std::logic_error("cost_hessian: a cost term offers no Hessian model, or there are constraints");
+  MAST_ASSERT(has_cost_hessian(), "cost_hessian: a cost term offers no Hessian model, or there are constraints");
   const auto L = layout();
   check_size("x", x.size(), L->n);
   if (h.rows() != L->n || h.cols() != L->n) throw std::invalid_argument("cost_hessian: h must be n x n");
@@ -444,7 +439,7 @@ std::string Problem::describe_constraint(int row) const {
     if (row >= begin && row < begin + data_.constraints[c]->rows())
       return data_.constraints[c]->name() + "[" + std::to_string(row - begin) + "]";
   }
-  throw std::logic_error("constraint row " + std::to_string(row) + " has no block");
+  MAST_UNREACHABLE("constraint row " + std::to_string(row) + " has no block");
 }
 
-}  // namespace mast::nlp
+}  // namespace mast::solvers

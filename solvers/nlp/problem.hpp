@@ -10,7 +10,7 @@
 
 #include "mast/solvers/nlp/blocks.hpp"
 
-namespace mast::nlp {
+namespace mast::solvers {
 
 /// The largest bound violation at a point and where it occurs ("block[i]"; empty if none).
 struct Violation {
@@ -96,4 +96,4 @@ class Problem {
   mutable std::shared_ptr<const Layout> layout_;
 };
 
-}  // namespace mast::nlp
+}  // namespace mast::solvers

@@ -1,33 +1,33 @@
 #include "mast/solvers/nlp/result.hpp"
 
-namespace mast::nlp {
+namespace mast::solvers {
 
 std::string_view to_string(Status status) {
   switch (status) {
-    case Status::Solved:
+    case Status::solved:
       return "solved";
-    case Status::Acceptable:
+    case Status::acceptable:
       return "acceptable";
-    case Status::Infeasible:
+    case Status::infeasible:
       return "infeasible";
-    case Status::MaxIterations:
+    case Status::max_iterations:
       return "max-iterations";
-    case Status::MaxEvaluations:
+    case Status::max_evaluations:
       return "max-evaluations";
-    case Status::MaxTime:
+    case Status::max_time:
       return "max-time";
-    case Status::Diverging:
+    case Status::diverging:
       return "diverging";
-    case Status::NumericalError:
+    case Status::numerical_error:
       return "numerical-error";
-    case Status::InvalidProblem:
+    case Status::invalid_problem:
       return "invalid-problem";
-    case Status::Interrupted:
+    case Status::interrupted:
       return "interrupted";
-    case Status::Failed:
+    case Status::failed:
       return "failed";
   }
   return "unknown";
 }
 
-}  // namespace mast::nlp
+}  // namespace mast::solvers

@@ -5,29 +5,29 @@
 #include <string>
 #include <string_view>
 
-namespace mast::nlp {
+namespace mast::solvers {
 
 enum class Status {
-  Solved,      ///< converged to the requested tolerances at a feasible point
-  Acceptable,  ///< feasible point without a full convergence certificate: Ipopt's
+  solved,      ///< converged to the requested tolerances at a feasible point
+  acceptable,  ///< feasible point without a full convergence certificate: Ipopt's
                ///< "acceptable level", NLopt's round-off stop, or a global method that used
                ///< its whole evaluation/time budget (its normal way to stop)
-  Infeasible,  ///< the solver reports (local) infeasibility, or it stopped "successfully"
+  infeasible,  ///< the solver reports (local) infeasibility, or it stopped "successfully"
                ///< at a point whose violation exceeds the constraint tolerance
-  MaxIterations,
-  MaxEvaluations,
-  MaxTime,
-  Diverging,       ///< iterates or objective unbounded
-  NumericalError,  ///< NaN/Inf met, step computation or restoration failed
-  InvalidProblem,  ///< validation failed or the method cannot take this problem
-  Interrupted,     ///< stopped on request (user callback, forced stop)
-  Failed,          ///< anything else, including an exception thrown by a problem callback
+  max_iterations,
+  max_evaluations,
+  max_time,
+  diverging,       ///< iterates or objective unbounded
+  numerical_error,  ///< NaN/Inf met, step computation or restoration failed
+  invalid_problem,  ///< validation failed or the method cannot take this problem
+  interrupted,     ///< stopped on request (user callback, forced stop)
+  failed,          ///< anything else, including an exception thrown by a problem callback
 };
 
 std::string_view to_string(Status status);
 
 struct Result {
-  Status status = Status::Failed;
+  Status status = Status::failed;
   int solver_code = 0;           ///< the back-end's own return code
   std::string solver_message;    ///< the back-end's own description of that code
   std::string message;           ///< the interface's explanation (validation, capability,
@@ -41,7 +41,7 @@ struct Result {
   int evaluations = 0;  ///< objective evaluations
   double wall_time_s = 0.0;
 
-  bool success() const { return status == Status::Solved || status == Status::Acceptable; }
+  bool success() const { return status == Status::solved || status == Status::acceptable; }
 };
 
-}  // namespace mast::nlp
+}  // namespace mast::solvers

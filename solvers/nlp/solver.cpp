@@ -6,16 +6,11 @@
 #include <limits>
 #include <sstream>
 #include <utility>
+#include "mast/common/text.hpp"
 
-namespace mast::nlp {
+namespace mast::solvers {
 
 namespace {
-
-std::string num(double v) {
-  std::ostringstream os;
-  os << v;
-  return os.str();
-}
 
 void append(std::string& text, const std::string& more) {
   text += text.empty() ? more : "; " + more;
@@ -24,7 +19,7 @@ void append(std::string& text, const std::string& more) {
 // Checked here, for every back-end, so that no back-end sees (or prints about) a bad value.
 std::string invalid_option(const SolverOptions& o) {
   auto bad = [](const char* name, double value, const char* rule) {
-    return std::string("SolverOptions.") + name + " = " + num(value) + " " + rule;
+    return std::string("SolverOptions.") + name + " = " + common::shortest(value) + " " + rule;
   };
   if (!(o.tolerance > 0.0)) return bad("tolerance", o.tolerance, "must be > 0");
   if (!(o.constraint_tolerance > 0.0))
@@ -48,8 +43,8 @@ std::string Solver::incompatibility(const Problem& problem) const {
       for (Eigen::Index i = 0; i < v.lower.size(); ++i) {
         if (!std::isfinite(v.lower[i]) || !std::isfinite(v.upper[i]))
           return name_ + " needs finite bounds on every variable; variable block '" + v.name +
-                 "' entry " + std::to_string(i) + " has [" + num(v.lower[i]) + ", " +
-                 num(v.upper[i]) + "]";
+                 "' entry " + std::to_string(i) + " has [" + common::shortest(v.lower[i]) + ", " +
+                 common::shortest(v.upper[i]) + "]";
       }
     }
   }
@@ -61,11 +56,11 @@ std::string Solver::incompatibility(const Problem& problem) const {
           std::isfinite(lo) || std::isfinite(hi);  // [-inf, inf] constrains nothing
       if (equality && !capabilities_.equality_constraints)
         return name_ + " cannot take equality constraints; constraint block '" + c->name() +
-               "' row " + std::to_string(r) + " has lower == upper == " + num(lo) +
+               "' row " + std::to_string(r) + " has lower == upper == " + common::shortest(lo) +
                (capabilities_.inequality_constraints ? "" : " (it takes variable bounds only)");
       if (!equality && bounded && !capabilities_.inequality_constraints)
         return name_ + " takes variable bounds only; constraint block '" + c->name() + "' row " +
-               std::to_string(r) + " is an inequality [" + num(lo) + ", " + num(hi) + "]";
+               std::to_string(r) + " is an inequality [" + common::shortest(lo) + ", " + common::shortest(hi) + "]";
     }
   }
   return {};
@@ -82,7 +77,7 @@ Result Solver::solve(const Problem& problem) const {
   result.max_violation = kInf;
 
   if (std::string why = invalid_option(options_); !why.empty()) {
-    result.status = Status::InvalidProblem;
+    result.status = Status::invalid_problem;
     result.message = std::move(why);
     result.wall_time_s = elapsed();
     return result;
@@ -90,13 +85,13 @@ Result Solver::solve(const Problem& problem) const {
   try {
     problem.validate();
   } catch (const std::exception& e) {
-    result.status = Status::InvalidProblem;
+    result.status = Status::invalid_problem;
     result.message = e.what();
     result.wall_time_s = elapsed();
     return result;
   }
   if (std::string why = incompatibility(problem); !why.empty()) {
-    result.status = Status::InvalidProblem;
+    result.status = Status::invalid_problem;
     result.message = std::move(why);
     result.wall_time_s = elapsed();
     return result;
@@ -109,7 +104,7 @@ Result Solver::solve(const Problem& problem) const {
     r.max_violation = result.max_violation;
     result = std::move(r);
   } catch (const std::exception& e) {
-    result.status = Status::Failed;
+    result.status = Status::failed;
     append(result.message, std::string("back-end threw: ") + e.what());
   }
 
@@ -120,25 +115,25 @@ Result Solver::solve(const Problem& problem) const {
       result.max_violation = v.value;
       result.worst_constraint = v.where;
     } catch (const std::exception& e) {
-      result.status = Status::Failed;
+      result.status = Status::failed;
       append(result.message, std::string("evaluating the final point threw: ") + e.what());
     }
   }
   if (result.success() && !std::isfinite(result.f)) {
     append(result.message, name_ + " stopped with status '" +
                                std::string(to_string(result.status)) +
-                               "' but the objective at its final point is " + num(result.f));
-    result.status = Status::NumericalError;
+                               "' but the objective at its final point is " + common::shortest(result.f));
+    result.status = Status::numerical_error;
   }
   if (result.success() && !(result.max_violation <= options_.constraint_tolerance)) {
     append(result.message,
            name_ + " stopped with status '" + std::string(to_string(result.status)) + "' but " +
-               result.worst_constraint + " is violated by " + num(result.max_violation) +
-               " > constraint tolerance " + num(options_.constraint_tolerance));
-    result.status = Status::Infeasible;
+               result.worst_constraint + " is violated by " + common::shortest(result.max_violation) +
+               " > constraint tolerance " + common::shortest(options_.constraint_tolerance));
+    result.status = Status::infeasible;
   }
   result.wall_time_s = elapsed();
   return result;
 }
 
-}  // namespace mast::nlp
+}  // namespace mast::solvers

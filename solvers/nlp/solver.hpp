@@ -10,7 +10,7 @@
 #include "mast/solvers/nlp/problem.hpp"
 #include "mast/solvers/nlp/result.hpp"
 
-namespace mast::nlp {
+namespace mast::solvers {
 
 struct SolverOptions {
   double tolerance = 1e-8;             ///< Ipopt `tol`; NLopt local methods' relative x step
@@ -22,7 +22,7 @@ struct SolverOptions {
   std::uint64_t seed = 1;              ///< seed of stochastic methods (nlopt_srand)
 };
 
-/// What a method can take; solve() turns a mismatch into Status::InvalidProblem.
+/// What a method can take; solve() turns a mismatch into Status::invalid_problem.
 struct Capabilities {
   bool uses_derivatives = true;
   bool needs_finite_bounds = false;
@@ -64,4 +64,4 @@ std::vector<std::string> solver_names();
 /// Throws std::invalid_argument listing the known names if `name` is not one of them.
 std::unique_ptr<Solver> make_solver(std::string_view name, SolverOptions options = {});
 
-}  // namespace mast::nlp
+}  // namespace mast::solvers

@@ -102,19 +102,21 @@ struct Workspace {
   }
 };
 
-LmiStatus status_of(int code) {
+// CSDP's own words for its return codes (its user guide).
+const char* csdp_meaning(int code) {
   switch (code) {
-    case 0: return LmiStatus::optimal;
-    case 1: return LmiStatus::unbounded;
-    case 2: return LmiStatus::infeasible;
-    case 3: return LmiStatus::reduced_accuracy;
-    case 4: return LmiStatus::max_iterations;
-    case 5: return LmiStatus::stuck_primal;
-    case 6: return LmiStatus::stuck_dual;
-    case 7: return LmiStatus::lack_of_progress;
-    case 8: return LmiStatus::numerical_trouble;
-    case 9: return LmiStatus::nan_or_inf;
-    default: return LmiStatus::interrupted;
+    case 0: return "solved";
+    case 1: return "primal infeasible: the objective is unbounded below; y is a direction";
+    case 2: return "dual infeasible: the LMIs have no solution";
+    case 3: return "solved to reduced accuracy";
+    case 4: return "maximum iterations reached";
+    case 5: return "stuck at the edge of primal feasibility";
+    case 6: return "stuck at the edge of dual feasibility (of the LMIs)";
+    case 7: return "lack of progress";
+    case 8: return "X, Z or the Schur complement was singular";
+    case 9: return "NaN or Inf detected";
+    case 10: return "interrupted by a signal";
+    default: return "unknown return code";
   }
 }
 
@@ -184,24 +186,18 @@ void load(const LmiProblem& problem, Workspace& w) {
 
 }  // namespace
 
-const char* to_string(LmiStatus s) {
-  switch (s) {
-    case LmiStatus::optimal: return "optimal";
-    case LmiStatus::infeasible: return "infeasible";
-    case LmiStatus::unbounded: return "unbounded";
-    case LmiStatus::reduced_accuracy: return "reduced_accuracy";
-    case LmiStatus::max_iterations: return "max_iterations";
-    case LmiStatus::stuck_primal: return "stuck_primal";
-    case LmiStatus::stuck_dual: return "stuck_dual";
-    case LmiStatus::lack_of_progress: return "lack_of_progress";
-    case LmiStatus::numerical_trouble: return "numerical_trouble";
-    case LmiStatus::nan_or_inf: return "nan_or_inf";
-    case LmiStatus::interrupted: return "interrupted";
+Status lmi_status(int code) {
+  switch (code) {
+    case 0: return Status::solved;
+    case 1: return Status::diverging;
+    case 2: return Status::infeasible;
+    case 3: return Status::acceptable;
+    case 4: return Status::max_iterations;
+    case 5: case 6: case 7: case 8: case 9: return Status::numerical_error;
+    case 10: return Status::interrupted;
+    default: return Status::failed;
   }
-  return "unknown";
 }
-
-bool has_solution(LmiStatus s) { return s == LmiStatus::optimal || s == LmiStatus::reduced_accuracy; }
 
 LmiResult solve_lmi(const LmiProblem& problem, const LmiOptions& o) {
   problem.require_well_posed();
@@ -264,7 +260,7 @@ LmiResult solve_lmi(const LmiProblem& problem, const LmiOptions& o) {
 
   LmiResult r;
   r.solver_code = code;
-  r.status = status_of(code);
+  r.status = lmi_status(code);
   r.iterations = tracked_iterations;
   r.y.resize(k);
   for (int i = 0; i < k; ++i) r.y(i) = w.y[i + 1];
@@ -280,10 +276,8 @@ LmiResult solve_lmi(const LmiProblem& problem, const LmiOptions& o) {
     }
     r.min_eigenvalue = std::min(r.min_eigenvalue, Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd>(f, Eigen::EigenvaluesOnly).eigenvalues()(0));
   }
-  r.message = std::string("CSDP returned ") + std::to_string(code) + " (" + to_string(r.status) + ")";
-  if (r.status == LmiStatus::infeasible) r.message += ": the LMIs have no solution";
-  if (r.status == LmiStatus::unbounded) r.message += ": the objective is unbounded below; y is a direction";
-  r.wall_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  r.solver_message = std::string("CSDP returned ") + std::to_string(code) + ": " + csdp_meaning(code);
+  r.wall_time_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   return r;
 }
 

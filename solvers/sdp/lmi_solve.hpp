@@ -4,27 +4,17 @@
 #include <Eigen/Core>
 #include <string>
 
+#include "mast/solvers/nlp/result.hpp"
 #include "mast/solvers/sdp/lmi_problem.hpp"
 
 namespace mast::solvers {
 
-/// What the solve established about the LMI problem min c'y s.t. F(y) ⪰ 0.
-enum class LmiStatus {
-  optimal,            // CSDP 0: solved to the requested accuracy
-  infeasible,         // CSDP 2 ("dual infeasible"): no y satisfies the LMIs (a certificate X exists)
-  unbounded,          // CSDP 1 ("primal infeasible"): c'y is unbounded below (or the LMIs are infeasible too)
-  reduced_accuracy,   // CSDP 3: solved, but not to full accuracy
-  max_iterations,     // CSDP 4
-  stuck_primal,       // CSDP 5: stuck at the edge of (CSDP-)primal feasibility
-  stuck_dual,         // CSDP 6: stuck at the edge of (CSDP-)dual feasibility, i.e. of the LMIs
-  lack_of_progress,   // CSDP 7
-  numerical_trouble,  // CSDP 8: X, Z or the Schur complement was singular
-  nan_or_inf,         // CSDP 9
-  interrupted,        // CSDP 10: a signal stopped it
-};
-const char* to_string(LmiStatus s);
-/// optimal or reduced_accuracy: y is a usable (near-)optimal point.
-bool has_solution(LmiStatus s);
+/// CSDP's return code in the status convention of every mast solver (solvers/nlp/result.hpp):
+///   0 solved; 3 acceptable (solved, not to full accuracy); 2 ("dual infeasible") infeasible:
+///   no y satisfies the LMIs; 1 ("primal infeasible") diverging: c'y is unbounded below;
+///   4 max_iterations; 5-9 (stuck at the edge of feasibility, lack of progress, singular X, Z
+///   or Schur complement, NaN or Inf) numerical_error; 10 (a signal) interrupted.
+Status lmi_status(int csdp_code);
 
 struct LmiOptions {
   int max_iterations = 100;
@@ -35,16 +25,21 @@ struct LmiOptions {
   bool perturb_objective = false;
 };
 
+/// The result of an LMI solve, named as the NLP result is: status, solver_code and
+/// solver_message, iterations, wall_time_s.
 struct LmiResult {
-  LmiStatus status = LmiStatus::numerical_trouble;
+  Status status = Status::failed;
   int solver_code = -1;        // CSDP's own return code
-  std::string message;
+  std::string solver_message;  // what CSDP's code means
   Eigen::VectorXd y;           // the LMI variables (CSDP's dual y)
   double objective = 0;        // c'y
   double lower_bound = 0;      // CSDP's primal objective: a lower bound on min c'y at optimality
   double min_eigenvalue = 0;   // min over blocks of lambda_min(F_b(y)), measured by mast
   int iterations = 0;          // interior-point iterations
-  double wall_seconds = 0;
+  double wall_time_s = 0;
+
+  /// solved or acceptable: y is a usable (near-)optimal point.
+  bool success() const { return status == Status::solved || status == Status::acceptable; }
 };
 
 /// Throws std::invalid_argument for an ill-posed problem (see LmiProblem::require_well_posed).

@@ -8,7 +8,7 @@ namespace {
 
 void BM_CollocationSolve(benchmark::State& state) {
   const mast::problems::CollocationGrid grid{static_cast<int>(state.range(0)),
-                                             mast::problems::CollocationScheme::HermiteSimpson};
+                                             mast::problems::CollocationScheme::hermite_simpson};
   int iterations = 0;
   for (auto _ : state) {
     const auto r = mast::problems::min_time_by_collocation(-1, 0, 0, 0, 1, grid, "ipopt", {}, {1.0});

@@ -34,20 +34,20 @@ bool near(double a, double b, double tol) { return std::abs(a - b) <= tol; }
 
 struct Hs071Cost {
   template <class T>
-  T operator()(const std::vector<mast::nlp::Vec<T>>& b) const {
+  T operator()(const std::vector<mast::solvers::Vec<T>>& b) const {
     const auto& x = b[0];
     return x[0] * x[3] * (x[0] + x[1] + x[2]) + x[2];
   }
 };
 struct Hs071Product {
   template <class T>
-  void operator()(const std::vector<mast::nlp::Vec<T>>& b, mast::nlp::Vec<T>& g) const {
+  void operator()(const std::vector<mast::solvers::Vec<T>>& b, mast::solvers::Vec<T>& g) const {
     g[0] = b[0][0] * b[0][1] * b[0][2] * b[0][3];
   }
 };
 struct Hs071Sphere {
   template <class T>
-  void operator()(const std::vector<mast::nlp::Vec<T>>& b, mast::nlp::Vec<T>& g) const {
+  void operator()(const std::vector<mast::solvers::Vec<T>>& b, mast::solvers::Vec<T>& g) const {
     g[0] = b[0].squaredNorm();
   }
 };
@@ -65,16 +65,16 @@ int main() {
   check(near(q.duration, 1 + std::sqrt(2.0), 1e-12) && q.first_sign == -1, "closed form: moving away, 1 + sqrt 2 s");
 
   // HS071 with Ipopt: f* = 17.0140173 at (1, 4.7429994, 3.8211503, 1.3794082).
-  namespace nlp = mast::nlp;
-  nlp::Problem hs071;
-  hs071.add_variables(nlp::variables("x", Eigen::Vector4d(1.0, 5.0, 5.0, 1.0), 1.0, 5.0));
-  hs071.add_cost(nlp::autodiff_cost("objective", {{"x", 4}}, Hs071Cost{}));
-  hs071.add_constraint(nlp::autodiff_constraint("product", {{"x", 4}}, Eigen::VectorXd::Constant(1, 25.0),
-                                                Eigen::VectorXd::Constant(1, nlp::kInf), Hs071Product{}));
-  hs071.add_constraint(nlp::autodiff_constraint("sphere", {{"x", 4}}, Eigen::VectorXd::Constant(1, 40.0),
+  namespace solvers = mast::solvers;
+  solvers::Problem hs071;
+  hs071.add_variables(solvers::variables("x", Eigen::Vector4d(1.0, 5.0, 5.0, 1.0), 1.0, 5.0));
+  hs071.add_cost(solvers::autodiff_cost("objective", {{"x", 4}}, Hs071Cost{}));
+  hs071.add_constraint(solvers::autodiff_constraint("product", {{"x", 4}}, Eigen::VectorXd::Constant(1, 25.0),
+                                                Eigen::VectorXd::Constant(1, solvers::kInf), Hs071Product{}));
+  hs071.add_constraint(solvers::autodiff_constraint("sphere", {{"x", 4}}, Eigen::VectorXd::Constant(1, 40.0),
                                                 Eigen::VectorXd::Constant(1, 40.0), Hs071Sphere{}));
-  const nlp::Result r = nlp::make_solver("ipopt")->solve(hs071);
-  check(r.status == nlp::Status::Solved, "hs071: ipopt status " + std::string(nlp::to_string(r.status)));
+  const solvers::Result r = solvers::make_solver("ipopt")->solve(hs071);
+  check(r.status == solvers::Status::solved, "hs071: ipopt status " + std::string(solvers::to_string(r.status)));
   check(near(r.f, 17.0140173, 1e-6 * 17.0140173), "hs071: f = " + std::to_string(r.f));
   const Eigen::Vector4d x_star(1.0, 4.7429994, 3.8211503, 1.3794082);
   check(r.x.size() == 4 && (r.x - x_star).lpNorm<Eigen::Infinity>() <= 1e-4, "hs071: x*");

@@ -2,6 +2,7 @@
 
 #include <Eigen/Core>
 #include <cmath>
+#include <random>
 #include <unsupported/Eigen/AutoDiff>
 
 #include "mast/dynamics/double_integrator.hpp"
@@ -62,6 +63,29 @@ TEST(Rk4, ExactForTheDoubleIntegratorUnderConstantInput) {
   EXPECT_NEAR(sol.x_final[0], 1.0 - 2.0 * 3.0 + 0.5 * 0.7 * 9.0, 1e-12);
   EXPECT_NEAR(sol.x_final[1], -2.0 + 0.7 * 3.0, 1e-12);
   EXPECT_EQ(sol.evaluations, 28);
+}
+
+// The exact step of dynamics/double_integrator.hpp against the model's derivative integrated
+// by RK4 (exact for a quadratic), over random states, inputs and steps.
+TEST(DoubleIntegratorExactStep, EqualsTheIntegratedDerivative) {
+  using DI = md::DoubleIntegrator1D;
+  std::mt19937 rng(11);
+  std::uniform_real_distribution<double> w(-5.0, 5.0), hd(0.0, 3.0);
+  for (int k = 0; k < 200; ++k) {
+    const double p = w(rng), v = w(rng), a = w(rng), h = hd(rng);
+    const DI::Input<double> u(a);
+    auto f = [&](double t, const DI::State<double>& x) { return DI::derivative(t, x, u); };
+    const auto sol = md::integrate(f, 0.0, DI::State<double>(p, v), h, md::Rk4Options{3, false});
+    const auto m = md::exact_step(p, v, a, h);
+    EXPECT_NEAR(m.position, sol.x_final[0], 1e-12 * (1 + std::abs(m.position)));
+    EXPECT_NEAR(m.velocity, sol.x_final[1], 1e-12 * (1 + std::abs(m.velocity)));
+  }
+  // Two steps compose into one (the flow property), and a zero step changes nothing.
+  const auto one = md::exact_step(1.0, -2.0, 0.7, 0.5), two = md::exact_step(one.position, one.velocity, 0.7, 0.75);
+  const auto whole = md::exact_step(1.0, -2.0, 0.7, 1.25);
+  EXPECT_NEAR(two.position, whole.position, 1e-14);
+  EXPECT_NEAR(two.velocity, whole.velocity, 1e-14);
+  EXPECT_EQ(md::exact_step(1.0, -2.0, 0.7, 0.0).position, 1.0);
 }
 
 TEST(Rk4, AutoDiffSensitivityOfEndStateMatchesFiniteDifferences) {

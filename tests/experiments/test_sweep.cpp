@@ -15,6 +15,7 @@
 #include <set>
 #include <thread>
 
+#include "mast/common/csv_table.hpp"
 #include "mast/experiments/config/config_error.hpp"
 #include "mast/experiments/config/config_table.hpp"
 #include "mast/experiments/sweep/sweep_spec.hpp"
@@ -278,6 +279,42 @@ TEST(Suite, TheIndexReportLinksEveryFigureAndTable) {
     if (e.path().extension() != ".png") continue;
     EXPECT_NE(index.find(fs::relative(e.path(), d / "results").generic_string()), std::string::npos) << e.path();
   }
+  fs::remove_all(d);
+}
+
+}  // namespace
+
+namespace {
+
+// A choice among strings is a text column of sweep.csv, holding the choice itself (not its
+// index), and the table reads back with the value of every point.
+TEST(Sweep, StringChoicesAreTextColumns) {
+  const fs::path d = temp_dir("text");
+  std::string base = slurp(fs::path(MAST_SOURCE_DIR) / "experiments" / "quadrotor" / "sampling_limit.toml");
+  base = replaced(base, "sampling_times_ms = [5, 10, 11.11, 12.5, 14.29, 16.67, 20, 25, 33.3, 50, 100, 200, 300, 500, 700, 1000]",
+                  "sampling_times_ms = [5, 50, 500]");
+  write(d / "base.toml", base);
+  write(d / "model_sweep.toml", R"([sweep]
+base = "base.toml"
+mode = "grid"
+outputs = ["first_failing_sampling_time_ms"]
+[[parameter]]
+key = "vehicle.model"
+choices = ["outdoor_quadrotor", "crazyflie_2_0"]
+[[parameter]]
+key = "vehicle.angle_limit_deg"
+values = [5.0, 7.0]
+)");
+  const auto r = run_mast("sweep " + (d / "model_sweep.toml").string() + " --out " + (d / "out").string());
+  ASSERT_EQ(r.code, 0) << r.out;
+  const std::string csv = slurp(d / "out" / "sweep.csv");
+  const auto t = mast::common::CsvTable::parse(csv, "sweep.csv", {"vehicle.model"});
+  ASSERT_EQ(t.rows(), 4u);
+  EXPECT_TRUE(t.is_text("vehicle.model"));
+  EXPECT_EQ(t.text_column("vehicle.model"),
+            (std::vector<std::string>{"outdoor_quadrotor", "outdoor_quadrotor", "crazyflie_2_0", "crazyflie_2_0"}));
+  EXPECT_EQ(t.column("vehicle.angle_limit_deg"), (std::vector<double>{5, 7, 5, 7}));
+  EXPECT_THROW(mast::common::CsvTable::parse(csv, "sweep.csv"), std::invalid_argument);  // not numbers
   fs::remove_all(d);
 }
 

@@ -9,6 +9,9 @@
 #include <fstream>
 #include <nlohmann/json.hpp>
 
+#include <set>
+
+#include "mast/common/csv_table.hpp"
 #include "mast/experiments/config/config_table.hpp"
 #include "mast/experiments/traffic_fit/traffic_fit_config.hpp"
 #include "mast/solvers/nlp/derivative_check.hpp"
@@ -40,6 +43,13 @@ TEST_F(TrafficFitRun, RealFollowerReportsModelAndBothBaselines) {
   const auto& val = o["windows"][1];
   EXPECT_EQ(cal["role"], "calibration");
   EXPECT_EQ(val["role"], "validation");
+  // The role is a text column of the tables, named as in summary.json.
+  for (const char* file : {"predictions.csv", "rms_over_time.csv"}) {
+    const auto t = mast::common::CsvTable::parse(slurp(dir_ / "out" / file), file, {"role"});
+    const auto& roles = t.text_column("role");
+    const std::set<std::string> seen(roles.begin(), roles.end());
+    EXPECT_EQ(seen, (std::set<std::string>{"calibration", "validation"})) << file;
+  }
   // Fitted on the calibration window, the model follows the leader far better than constant
   // velocity, and its gap error there is in the range published for car-following fits.
   EXPECT_LT(cal["model"]["y"]["rms_m"].get<double>(), 0.2 * cal["constant_velocity"]["y"]["rms_m"].get<double>());
@@ -145,9 +155,9 @@ TEST(TrafficFitDerivatives, ExactGradientMatchesFiniteDifferencesOnEveryShippedC
       setup.fixed.gains.k_tilde = 0.2;
       setup.fit_initial_state = initial_states;
       const auto p = mast::problems::lane_less_identification_problem(cases, setup);
-      mast::nlp::DerivativeCheckOptions o;
+      mast::solvers::DerivativeCheckOptions o;
       o.absolute_tolerance = 1e-6 * std::max(1.0, p.problem.cost(p.problem.initial_point()));
-      const auto report = mast::nlp::check_derivatives(p.problem, p.problem.initial_point(), o);
+      const auto report = mast::solvers::check_derivatives(p.problem, p.problem.initial_point(), o);
       EXPECT_TRUE(report.ok()) << entry.path() << (initial_states ? " with initial states\n" : "\n") << report.to_string();
       ++checked;
     }
@@ -168,6 +178,18 @@ TEST_F(TrafficFitRun, IdentifiabilityCoversTheTruthAndIsUnbiased) {
   const auto& o = s["outputs"];
   EXPECT_EQ(o["solved"].get<int>(), seeds);
   EXPECT_EQ(o["parameters"].size(), 5u);
+  // One row per seed and parameter, the parameter and the fit's status as text.
+  const auto t = mast::common::CsvTable::parse(slurp(dir_ / "out" / "estimates.csv"), "estimates.csv",
+                                               {"parameter", "status"});
+  ASSERT_EQ(t.rows(), static_cast<std::size_t>(5 * seeds));
+  std::set<std::string> names;
+  for (std::size_t r = 0; r < t.rows(); ++r) {
+    names.insert(t.text_column("parameter")[r]);
+    EXPECT_EQ(t.text_column("status")[r], "ok");
+  }
+  std::set<std::string> want;
+  for (auto it = o["parameters"].begin(); it != o["parameters"].end(); ++it) want.insert(it.key());
+  EXPECT_EQ(names, want);
   if (seeds < 50) return;  // the sanitizer leg checks memory and behaviour, not statistics
   EXPECT_GE(o["coverage_2sigma"].get<double>(), 0.85);
   EXPECT_TRUE(o["bias_below_one_stderr"].get<bool>());

@@ -9,7 +9,7 @@
 #include <stdexcept>
 #include <string>
 
-#include "mast/fitting/data/csv_table.hpp"
+#include "mast/common/csv_table.hpp"
 #include "mast/fitting/data/flight_log.hpp"
 #include "tests/support/error_of.hpp"
 
@@ -175,14 +175,14 @@ TEST(FlightLog, ToTableRejectsRaggedLogs) {
 
 // The two lookups flight logs added to CsvTable (shared): source lines of header and rows.
 TEST(CsvTableLines, HeaderAndRowLinesFollowTheText) {
-  const mf::CsvTable t = mf::CsvTable::parse("\n a,b\n1,2\n \t\n3,4\r\n\r\n5,6", "m.csv");
+  const mast::common::CsvTable t = mast::common::CsvTable::parse("\n a,b\n1,2\n \t\n3,4\r\n\r\n5,6", "m.csv");
   EXPECT_EQ(t.header_line(), 2u);
   ASSERT_EQ(t.rows(), 3u);
   EXPECT_EQ(t.source_line(0), 3u);
   EXPECT_EQ(t.source_line(1), 5u);
   EXPECT_EQ(t.source_line(2), 7u);
   EXPECT_THROW(t.source_line(3), std::out_of_range);
-  mf::CsvTable mem({"a"});
+  mast::common::CsvTable mem({"a"});
   mem.add_row({1.0});
   EXPECT_EQ(mem.header_line(), 0u);
   EXPECT_EQ(mem.source_line(0), 0u);

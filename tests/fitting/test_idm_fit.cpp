@@ -116,7 +116,7 @@ std::string veh24_path() { return std::string(MAST_SOURCE_DIR) + "/experiments/t
 
 void print(const char* label, const mf::IdmEstimate& e) {
   std::printf("%s: %s (%s), %d evaluations over %d start(s), %d iterations, %.2f s\n", label,
-              e.solve.solver.c_str(), std::string(mast::nlp::to_string(e.solve.status)).c_str(),
+              e.solve.solver.c_str(), std::string(mast::solvers::to_string(e.solve.status)).c_str(),
               e.total_evaluations, e.starts_run, e.solve.iterations, e.solve.wall_time_s);
   for (int j = 0; j < mp::kIdmParameters; ++j)
     std::printf("  %-12s %9.4f +- %.4f%s\n", mp::idm_parameter_label(j).c_str(), e.values(j), e.stderrs(j),
@@ -157,7 +157,7 @@ TEST(IdmFit, RecoversKnownParametersWithinThreeStandardErrors) {
 TEST(IdmFit, DerivativeCheckPassesAtTheCalibrationStart) {
   const std::vector<mp::FollowerCase> cases{synthetic_follower(truth(), 0.2, 3)};
   const mp::IdmProblem ip = mp::idm_problem(cases);
-  const auto report = mast::nlp::check_derivatives(ip.problem, ip.problem.initial_point());
+  const auto report = mast::solvers::check_derivatives(ip.problem, ip.problem.initial_point());
   EXPECT_TRUE(report.ok()) << report.to_string();
 }
 
@@ -216,7 +216,7 @@ TEST(IdmFit, GlobalCrs2RunsOnItsBudget) {
   const mf::IdmEstimate a = mf::calibrate_idm(cases, o), b = mf::calibrate_idm(cases, o);
   ASSERT_TRUE(a.success()) << a.solve.message;
   print("synthetic, crs2", a);
-  EXPECT_EQ(a.solve.status, mast::nlp::Status::Acceptable);
+  EXPECT_EQ(a.solve.status, mast::solvers::Status::acceptable);
   EXPECT_LE(a.total_evaluations, 3000 + 10);
   EXPECT_EQ(a.values, b.values);
   mf::IdmFitOptions polish;

@@ -23,7 +23,7 @@ TEST(KThetaFit, GradientIsExact) {
   spec.duration_s = 5;
   const auto log = mf::simulate_flight_log(spec);
   const auto kp = mp::k_theta_problem(log.x);
-  const auto report = mast::nlp::check_derivatives(kp.problem, kp.problem.initial_point());
+  const auto report = mast::solvers::check_derivatives(kp.problem, kp.problem.initial_point());
   EXPECT_TRUE(report.ok()) << report.to_string();
 }
 
@@ -90,7 +90,7 @@ Coverage coverage_over_seeds(int runs, MakeSpec make_spec) {
     for (int axis = 0; axis < 2; ++axis) {
       const auto e = mf::fit_k_theta(axis == 0 ? log.x : log.y);
       EXPECT_TRUE(e.success()) << "seed " << seed << " axis " << axis << ": "
-                               << mast::nlp::to_string(e.solve.status) << " " << e.solve.message;
+                               << mast::solvers::to_string(e.solve.status) << " " << e.solve.message;
       if (!e.success()) continue;
       const double rel = e.k_theta / log.true_k_theta - 1;
       EXPECT_LT(std::abs(rel), 0.02) << "seed " << seed << " axis " << axis;

@@ -7,7 +7,7 @@
 #include <filesystem>
 #include <string>
 
-#include "mast/fitting/data/csv_table.hpp"
+#include "mast/common/csv_table.hpp"
 #include "mast/fitting/traffic_data/fcdata_reader.hpp"
 #include "mast/fitting/traffic_data/songdo_reader.hpp"
 #include "mast/fitting/traffic_data/trajectory_set.hpp"

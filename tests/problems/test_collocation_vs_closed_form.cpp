@@ -16,7 +16,7 @@ TEST(CollocationVsClosedForm, RandomTransfersAgreeWithinOnePerMille) {
   const int cases = mast::testing::property_cases("MAST_COLLOCATION_CASES", 200);
   std::mt19937_64 rng(20261213);
   std::uniform_real_distribution<double> state(-2.0, 2.0), bound(0.2, 3.0);
-  const problems::CollocationGrid grid{101, problems::CollocationScheme::HermiteSimpson};
+  const problems::CollocationGrid grid{101, problems::CollocationScheme::hermite_simpson};
   int solved = 0;
   double worst = 0;
   for (int c = 0; c < cases; ++c) {
@@ -27,7 +27,7 @@ TEST(CollocationVsClosedForm, RandomTransfersAgreeWithinOnePerMille) {
                  std::to_string(v0) + ") -> (" + std::to_string(xf) + ", " + std::to_string(vf) +
                  "), a = " + std::to_string(a));
     EXPECT_TRUE(num.result.success())
-        << nlp::to_string(num.result.status) << ": " << num.result.solver_message;
+        << solvers::to_string(num.result.status) << ": " << num.result.solver_message;
     const double rel = std::abs(num.duration - exact.duration) / exact.duration;
     worst = std::max(worst, rel);
     EXPECT_LT(rel, 1e-3) << "collocation " << num.duration << " s, closed form " << exact.duration;

@@ -26,7 +26,7 @@ using problems::FollowerInputSet;
 
 namespace {
 
-const problems::CollocationGrid kGrid{41, problems::CollocationScheme::HermiteSimpson};
+const problems::CollocationGrid kGrid{41, problems::CollocationScheme::hermite_simpson};
 
 // The counter-strategy is admissible: w + q in D(beta) for every corner q of Q (hence for all
 // of Q, by convexity), at every point; and the ends are met.
@@ -66,8 +66,8 @@ TEST(EuclideanMinMax, BoxFollowerReproducesThePerAxisMinMaxTime) {
           exact, solvers::time_optimal_transfer(z0[i], zdot0[i], 0, 0, beta - beta0).duration);
     EXPECT_NEAR(problems::per_axis_min_max_time(z0, zdot0, beta, beta0), exact, 1e-12 * exact);
     const auto num =
-        problems::euclidean_min_max_time(z0, zdot0, beta, beta0, kGrid, FollowerInputSet::Box);
-    ASSERT_TRUE(num.result.success()) << nlp::to_string(num.result.status);
+        problems::euclidean_min_max_time(z0, zdot0, beta, beta0, kGrid, FollowerInputSet::box);
+    ASSERT_TRUE(num.result.success()) << solvers::to_string(num.result.status);
     const double rel = std::abs(num.duration - exact) / exact;
     worst = std::max(worst, rel);
     EXPECT_LT(rel, 1e-3) << "case " << c << ": collocation " << num.duration << " s, per-axis "
@@ -96,7 +96,7 @@ TEST(EuclideanMinMax, GuaranteedTimeLiesBetweenTheInnerAndOuterBoxTimes) {
     const double inner = problems::per_axis_min_max_time(z0, zdot0, beta / std::sqrt(2.0), beta0);
     const auto num = problems::euclidean_min_max_time(z0, zdot0, beta, beta0, kGrid);
     SCOPED_TRACE("case " + std::to_string(c));
-    ASSERT_TRUE(num.result.success()) << nlp::to_string(num.result.status);
+    ASSERT_TRUE(num.result.success()) << solvers::to_string(num.result.status);
     const double te = num.duration;
     std::printf("[ info ] %4d %8.4f %8.4f %7.3f %7.3f %12.5f %8.5f %14.5f\n", c, beta0, beta,
                 z0.norm(), zdot0.norm(), outer, te, inner);
@@ -129,7 +129,7 @@ TEST(EuclideanMinMax, RestingLeaderAndMotionAlongALineIsTheOneAxisTransfer) {
       const double beta = 1.3;
       const double exact = solvers::time_optimal_transfer(x, v, 0, 0, beta).duration;
       const auto num = problems::euclidean_min_max_time(x * e, v * e, beta, 0.0, kGrid);
-      ASSERT_TRUE(num.result.success()) << nlp::to_string(num.result.status);
+      ASSERT_TRUE(num.result.success()) << solvers::to_string(num.result.status);
       worst = std::max(worst, std::abs(num.duration - exact) / exact);
       EXPECT_NEAR(num.duration, exact, 1e-3 * exact)
           << "angle " << angle << ", x " << x << ", v " << v;
@@ -139,14 +139,14 @@ TEST(EuclideanMinMax, RestingLeaderAndMotionAlongALineIsTheOneAxisTransfer) {
 }
 
 TEST(EuclideanMinMax, ExactJacobianOfTheResidualConstraint) {
-  const problems::CollocationGrid grid{6, problems::CollocationScheme::HermiteSimpson};
-  const nlp::Problem problem = problems::euclidean_min_max_problem(
-      {1.0, -0.5}, {0.2, 0.7}, 1.2, 0.3, FollowerInputSet::Disc, grid, 2.0);
+  const problems::CollocationGrid grid{6, problems::CollocationScheme::hermite_simpson};
+  const solvers::Problem problem = problems::euclidean_min_max_problem(
+      {1.0, -0.5}, {0.2, 0.7}, 1.2, 0.3, FollowerInputSet::disc, grid, 2.0);
   std::mt19937_64 rng(5);
   std::uniform_real_distribution<double> jitter(-0.3, 0.3);
   Eigen::VectorXd x = problem.initial_point();
   for (Eigen::Index i = 0; i < x.size(); ++i) x(i) += jitter(rng);
-  const auto report = nlp::check_derivatives(problem, x);
+  const auto report = solvers::check_derivatives(problem, x);
   EXPECT_TRUE(report.ok()) << report.to_string();
   EXPECT_GT(report.entries_checked, 0);
 }
@@ -162,7 +162,7 @@ TEST(EuclideanMinMax, BadInputsNameTheQuantityAndTheLimit) {
   expect_error([&] { euclidean_min_max_time(z, v, 0.7, 0.5, kGrid); }, "sqrt(2) beta_0 = 0.707");
   // The box [-0.7, 0.7]^2 can: its difference with Q is the box of half-width 0.2.
   EXPECT_NO_THROW(
-      problems::validate_euclidean_min_max(z, v, 0.7, 0.5, FollowerInputSet::Box, kGrid));
+      problems::validate_euclidean_min_max(z, v, 0.7, 0.5, FollowerInputSet::box, kGrid));
   expect_error([&] { euclidean_min_max_time(z, v, 1.0, -0.1, kGrid); }, "beta_0 = -0.1");
   expect_error([&] { euclidean_min_max_time({NAN, 0}, v, 1.0, 0.1, kGrid); }, "z0 = (nan, 0)");
   expect_error([&] { euclidean_min_max_time(z, v, 1.0, 0.1, {2}); }, "nodes = 2");

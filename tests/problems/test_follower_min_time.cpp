@@ -27,8 +27,8 @@ namespace {
 
 // Leader switches sit on phase boundaries, where the optimal follower switches too, so the
 // states are piecewise quadratic and Hermite-Simpson is exact on a coarse grid.
-const problems::CollocationGrid kWorstCaseGrid{21, problems::CollocationScheme::HermiteSimpson};
-const problems::CollocationGrid kGrid{41, problems::CollocationScheme::HermiteSimpson};
+const problems::CollocationGrid kWorstCaseGrid{21, problems::CollocationScheme::hermite_simpson};
+const problems::CollocationGrid kGrid{41, problems::CollocationScheme::hermite_simpson};
 
 // Can z'' = u - u0(t), |u| <= beta, go from (z0, zdot0) to the origin at exactly T? The follower
 // must produce V = int u = -zdot0 + int u0 and P = int (T - s) u ds = -z0 - zdot0 T +
@@ -124,7 +124,7 @@ TEST(FollowerMinTime, WorstCaseLeaderInputCannotBeBeatenEvenWhenKnown) {
     const auto num = problems::follower_min_time_against(z0, zdot0, link.accel_bound_follower, u0,
                                                          kWorstCaseGrid);
     ASSERT_TRUE(num.result.success())
-        << nlp::to_string(num.result.status) << ": " << num.result.solver_message;
+        << solvers::to_string(num.result.status) << ": " << num.result.solver_message;
     const double rel = std::abs(num.duration - exact.duration) / exact.duration;
     worst = std::max(worst, rel);
     EXPECT_LT(rel, 1e-3) << "collocation " << num.duration << " s, closed form " << exact.duration
@@ -142,7 +142,7 @@ TEST(FollowerMinTime, WorstCaseLeaderInputCannotBeBeatenEvenWhenKnown) {
 }
 
 TEST(FollowerMinTime, ZeroLeaderInputGivesThePlainTimeOptimalTransfer) {
-  const problems::CollocationGrid grid{101, problems::CollocationScheme::HermiteSimpson};
+  const problems::CollocationGrid grid{101, problems::CollocationScheme::hermite_simpson};
   std::mt19937_64 rng(7);
   std::uniform_real_distribution<double> state(-2.0, 2.0), bound(0.2, 3.0);
   double worst = 0;
@@ -151,7 +151,7 @@ TEST(FollowerMinTime, ZeroLeaderInputGivesThePlainTimeOptimalTransfer) {
     const auto exact = solvers::time_optimal_transfer(z0, zdot0, 0, 0, beta);
     const auto num = problems::follower_min_time_against(z0, zdot0, beta,
                                                          PiecewiseConstantInput::constant(0), grid);
-    ASSERT_TRUE(num.result.success()) << nlp::to_string(num.result.status);
+    ASSERT_TRUE(num.result.success()) << solvers::to_string(num.result.status);
     EXPECT_EQ(num.end_phase, 0);
     worst = std::max(worst, std::abs(num.duration - exact.duration) / exact.duration);
     EXPECT_NEAR(num.duration, exact.duration, 1e-3 * exact.duration)
@@ -185,7 +185,7 @@ TEST(FollowerMinTime, LeaderWithSeveralSwitchesBeforeCapture) {
     const auto num = problems::follower_min_time_against(z0, zdot0, beta, u0, kGrid);
     SCOPED_TRACE("case " + std::to_string(c) + ": z0 = " + std::to_string(z0) + ", zdot0 = " +
                  std::to_string(zdot0) + ", reference " + std::to_string(ref) + " s");
-    ASSERT_TRUE(num.result.success()) << nlp::to_string(num.result.status);
+    ASSERT_TRUE(num.result.success()) << solvers::to_string(num.result.status);
     // The end phase is the one containing the reference time.
     int phase = 0;
     while (phase < switches && u0.switch_times[phase] <= ref) ++phase;

@@ -168,7 +168,7 @@ TEST(IdmProblem, DerivativeCheckPassesAtTheStartForEveryObjective) {
     o.objective = objective;
     const mp::IdmProblem ip = mp::idm_problem(cases, o);
     EXPECT_EQ(ip.problem.num_variables(), 5);
-    const auto report = mast::nlp::check_derivatives(ip.problem, ip.problem.initial_point());
+    const auto report = mast::solvers::check_derivatives(ip.problem, ip.problem.initial_point());
     EXPECT_TRUE(report.ok()) << mp::to_string(objective) << ": " << report.to_string();
     EXPECT_GT(report.entries_checked, 0);
     // The scaling gives unit residual-Jacobian columns at the start.
@@ -188,7 +188,7 @@ TEST(IdmProblem, ParameterSubsetAndRoundTrip) {
   const Eigen::VectorXd p = ip.parameters(ip.problem.initial_point());
   EXPECT_NEAR(p(mp::desired_speed), 30.0, 0);
   EXPECT_NEAR((p - o.start.vector()).norm(), 0.0, 1e-12);
-  EXPECT_TRUE(mast::nlp::check_derivatives(ip.problem, ip.problem.initial_point()).ok());
+  EXPECT_TRUE(mast::solvers::check_derivatives(ip.problem, ip.problem.initial_point()).ok());
 }
 
 TEST(IdmProblem, BadCasesFailNamingTheCaseRowAndQuantity) {

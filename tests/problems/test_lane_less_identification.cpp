@@ -63,10 +63,10 @@ TEST(LaneLessIdentification, ExactGradientMatchesFiniteDifferences) {
     auto setup = all_parameters(initial_state);
     setup.fixed.gains.k_y = 0.7, setup.fixed.gains.b_x = 0.9, setup.fixed.weight_exponent = 1.4;
     const auto p = mast::problems::lane_less_identification_problem({syn.c}, setup);
-    mast::nlp::DerivativeCheckOptions o;
+    mast::solvers::DerivativeCheckOptions o;
     o.relative_tolerance = 1e-5;
     o.absolute_tolerance = 1e-6 * std::max(1.0, p.problem.cost(p.problem.initial_point()));
-    const auto report = mast::nlp::check_derivatives(p.problem, p.problem.initial_point(), o);
+    const auto report = mast::solvers::check_derivatives(p.problem, p.problem.initial_point(), o);
     EXPECT_TRUE(report.ok()) << report.to_string();
     EXPECT_GT(report.entries_checked, 7);
   }
@@ -92,9 +92,9 @@ TEST(LaneLessIdentification, GradientMatchesFiniteDifferencesOnEveryDerivativePa
     const std::vector<mast::problems::IdentificationCase> used(cases.begin(), cases.begin() + n_cases);
     const auto p = mast::problems::lane_less_identification_problem(used, setup);
     EXPECT_EQ(p.problem.num_variables(), states ? 9 + 3 * 20 : 9);
-    mast::nlp::DerivativeCheckOptions o;
+    mast::solvers::DerivativeCheckOptions o;
     o.absolute_tolerance = 1e-6 * std::max(1.0, p.problem.cost(p.problem.initial_point()));
-    const auto report = mast::nlp::check_derivatives(p.problem, p.problem.initial_point(), o);
+    const auto report = mast::solvers::check_derivatives(p.problem, p.problem.initial_point(), o);
     EXPECT_TRUE(report.ok()) << report.to_string();
   }
 }

@@ -9,6 +9,7 @@
 #include <stdexcept>
 #include <string>
 
+#include "mast/dynamics/double_integrator.hpp"
 #include "mast/problems/consensus_tracking/exact_tree_simulation.hpp"
 #include "mast/problems/consensus_tracking/pursuit_tree.hpp"
 #include "mast/solvers/closed_form/min_max_pursuit.hpp"
@@ -17,6 +18,7 @@
 
 namespace mp = mast::problems;
 namespace ms = mast::solvers;
+namespace md = mast::dynamics;
 using mast::dynamics::PiecewiseConstantInput;
 
 namespace {
@@ -177,8 +179,9 @@ double fixed_step_difference(const mp::PursuitTree& t, const std::vector<mp::Axi
         u[i] = ms::pursuit_acceleration(mp::tree_link(t, i), d.position, d.velocity);
       }
       for (int i = 0; i < t.size(); ++i) {
-        x[i].position += x[i].velocity * h + 0.5 * u[i] * h * h;
-        x[i].velocity += u[i] * h;
+        const auto m = md::exact_step(x[i].position, x[i].velocity, u[i], h);
+        x[i].position = m.position;
+        x[i].velocity = m.velocity;
       }
     }
   }

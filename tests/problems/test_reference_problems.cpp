@@ -15,8 +15,8 @@
 
 namespace {
 
-using mast::nlp::SolverOptions;
-using mast::nlp::Status;
+using mast::solvers::SolverOptions;
+using mast::solvers::Status;
 using mast::problems::reference::all_reference_problems;
 using mast::problems::reference::Bounds;
 using mast::problems::reference::ReferenceProblem;
@@ -58,12 +58,12 @@ struct Case {
 
 void PrintTo(const Case& c, std::ostream* os) {
   *os << c.problem << " on " << c.solver
-      << (c.bounds == Bounds::AsPublished ? " (published bounds)" : " (search box)");
+      << (c.bounds == Bounds::as_published ? " (published bounds)" : " (search box)");
 }
 
 std::vector<Case> listed_cases() {
   std::vector<Case> cases;
-  for (const Bounds bounds : {Bounds::AsPublished, Bounds::SearchBox})
+  for (const Bounds bounds : {Bounds::as_published, Bounds::search_box})
     for (const ReferenceProblem& r : all_reference_problems(bounds))
       for (const std::string& s : r.solvers) cases.push_back({r.name, bounds, s});
   return cases;
@@ -71,7 +71,7 @@ std::vector<Case> listed_cases() {
 
 std::string case_name(const testing::TestParamInfo<Case>& info) {
   std::string name = info.param.problem + "_" + info.param.solver + "_" +
-                     (info.param.bounds == Bounds::AsPublished ? "published" : "box");
+                     (info.param.bounds == Bounds::as_published ? "published" : "box");
   std::replace(name.begin(), name.end(), '-', '_');
   return name;
 }
@@ -82,14 +82,14 @@ TEST_P(ReachesOptimum, ObjectiveAndPoint) {
   const Case& c = GetParam();
   const ReferenceProblem r = find_problem(c.problem, c.bounds);
   const Kind kind = kind_of(c.solver);
-  const auto solver = mast::nlp::make_solver(c.solver, options_for(kind));
-  const mast::nlp::Result result = solver->solve(r.problem);
+  const auto solver = mast::solvers::make_solver(c.solver, options_for(kind));
+  const mast::solvers::Result result = solver->solve(r.problem);
 
   SCOPED_TRACE(r.name + " on " + c.solver + ": status " + std::string(to_string(result.status)) +
                ", " + result.solver_message + " " + result.message);
   EXPECT_TRUE(result.success());
   // Local methods must certify convergence; global ones stop on their budget (Acceptable).
-  EXPECT_EQ(result.status, kind == Kind::Global ? Status::Acceptable : Status::Solved);
+  EXPECT_EQ(result.status, kind == Kind::Global ? Status::acceptable : Status::solved);
   EXPECT_EQ(result.solver, c.solver);
   EXPECT_LE(result.max_violation, solver->options().constraint_tolerance)
       << result.worst_constraint;
@@ -106,7 +106,7 @@ TEST_P(ReachesOptimum, ObjectiveAndPoint) {
 INSTANTIATE_TEST_SUITE_P(Reference, ReachesOptimum, testing::ValuesIn(listed_cases()), case_name);
 
 TEST(ReferenceProblems, PublishedOptimaAreFeasibleAndMatchTheirObjective) {
-  for (const Bounds bounds : {Bounds::AsPublished, Bounds::SearchBox}) {
+  for (const Bounds bounds : {Bounds::as_published, Bounds::search_box}) {
     for (const ReferenceProblem& r : all_reference_problems(bounds)) {
       SCOPED_TRACE(r.name);
       ASSERT_NO_THROW(r.problem.validate());
@@ -121,7 +121,7 @@ TEST(ReferenceProblems, PublishedOptimaAreFeasibleAndMatchTheirObjective) {
 }
 
 TEST(ReferenceProblems, SearchBoxIsFiniteAndKeepsTheStartAndTheOptimum) {
-  for (const ReferenceProblem& r : all_reference_problems(Bounds::SearchBox)) {
+  for (const ReferenceProblem& r : all_reference_problems(Bounds::search_box)) {
     SCOPED_TRACE(r.name);
     const Eigen::VectorXd lo = r.problem.variable_lower(), hi = r.problem.variable_upper();
     EXPECT_TRUE(lo.allFinite() && hi.allFinite());
@@ -131,18 +131,18 @@ TEST(ReferenceProblems, SearchBoxIsFiniteAndKeepsTheStartAndTheOptimum) {
 }
 
 TEST(ReferenceProblems, ListedSolversAreCompatibleAndOthersAreRejectedCleanly) {
-  for (const Bounds bounds : {Bounds::AsPublished, Bounds::SearchBox}) {
+  for (const Bounds bounds : {Bounds::as_published, Bounds::search_box}) {
     for (const ReferenceProblem& r : all_reference_problems(bounds)) {
-      for (const std::string& name : mast::nlp::solver_names()) {
+      for (const std::string& name : mast::solvers::solver_names()) {
         SCOPED_TRACE(r.name + " / " + name);
-        const auto solver = mast::nlp::make_solver(name);
+        const auto solver = mast::solvers::make_solver(name);
         const std::string why = solver->incompatibility(r.problem);
         const bool listed = std::find(r.solvers.begin(), r.solvers.end(), name) != r.solvers.end();
         if (listed) {
           EXPECT_EQ(why, "");
         } else if (!why.empty()) {
-          const mast::nlp::Result result = solver->solve(r.problem);
-          EXPECT_EQ(result.status, Status::InvalidProblem);
+          const mast::solvers::Result result = solver->solve(r.problem);
+          EXPECT_EQ(result.status, Status::invalid_problem);
           EXPECT_EQ(result.message, why);
           EXPECT_NE(why.find(name), std::string::npos);  // names the method
         }
@@ -152,10 +152,10 @@ TEST(ReferenceProblems, ListedSolversAreCompatibleAndOthersAreRejectedCleanly) {
 }
 
 TEST(ReferenceProblems, DerivativesMatchFiniteDifferences) {
-  for (const ReferenceProblem& r : all_reference_problems(Bounds::AsPublished)) {
+  for (const ReferenceProblem& r : all_reference_problems(Bounds::as_published)) {
     SCOPED_TRACE(r.name);
     for (const Eigen::VectorXd& x : {r.problem.initial_point(), Eigen::VectorXd(r.optimal_x)}) {
-      const mast::nlp::DerivativeReport report = mast::nlp::check_derivatives(r.problem, x);
+      const mast::solvers::DerivativeReport report = mast::solvers::check_derivatives(r.problem, x);
       EXPECT_TRUE(report.ok()) << report.to_string();
       EXPECT_GT(report.entries_checked, 0);
     }

@@ -85,7 +85,7 @@ TEST(CsdpGemm, CsdpSolvesUseItAndNothingElseDoes) {
   lmi.add_lmi("t I - M", ms::LmiExpression(30).scalar(t).constant(-m));
   const auto before = ms::FastGemmScope::eigen_calls();
   const auto result = ms::solve_lmi(lmi);
-  ASSERT_TRUE(ms::has_solution(result.status)) << result.message;
+  ASSERT_TRUE(result.success()) << result.solver_message;
   EXPECT_GT(ms::FastGemmScope::eigen_calls(), before);
   EXPECT_NEAR(lmi.value(t, result.y), Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd>(m).eigenvalues().maxCoeff(), 1e-6);
   // Outside a solve, products go to the system BLAS.

@@ -7,7 +7,7 @@
 
 namespace {
 
-using namespace mast::nlp;
+using namespace mast::solvers;
 
 // g = [x0 * y1, x1^2 + y0] with a hand-written Jacobian; `wrong` corrupts d g1 / d x1,
 // `drop_y0` leaves d g1 / d y0 out of the declared sparsity.

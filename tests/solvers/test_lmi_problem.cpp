@@ -71,7 +71,7 @@ TEST(LmiProblem, LargestEigenvalueIsMinimalT) {
     p.add_objective(t, 1);
     p.add_lmi("tI - M", ms::LmiExpression(n).scalar(t).constant(-m));
     const auto r = ms::solve_lmi(p);
-    ASSERT_TRUE(ms::has_solution(r.status)) << "case " << c << ": " << r.message;
+    ASSERT_TRUE(r.success()) << "case " << c << ": " << r.solver_message;
     const double truth = max_eig(m);
     EXPECT_NEAR(r.objective, truth, 1e-6 * (1 + std::abs(truth))) << "case " << c;
     EXPECT_NEAR(p.value(t, r.y), truth, 1e-6 * (1 + std::abs(truth))) << "case " << c;
@@ -94,7 +94,7 @@ TEST(LmiProblem, MinimumTraceLyapunovLmiIsTheLyapunovEquationSolution) {
     p.add_objective_trace(pv, 1);
     p.add_lmi("-(A'P + PA) - I", ms::LmiExpression(n).lyapunov(pv, a, -1).identity(-1));
     const auto r = ms::solve_lmi(p);
-    ASSERT_TRUE(ms::has_solution(r.status)) << "case " << c << ": " << r.message;
+    ASSERT_TRUE(r.success()) << "case " << c << ": " << r.solver_message;
     const Eigen::MatrixXd star = lyapunov_solution(a, Eigen::MatrixXd::Identity(n, n));
     const Eigen::MatrixXd got = ms::symmetric_value(p, pv, r);
     EXPECT_LE((got - star).norm(), 1e-5 * (1 + star.norm())) << "case " << c << "\n" << got << "\nvs\n" << star;
@@ -114,7 +114,7 @@ TEST(LmiProblem, LyapunovLmiWithLowerBoundHoldsByEigenvalues) {
     p.add_lmi("P - I", ms::LmiExpression(n).matrix(pv).identity(-1));
     p.add_lmi("-(A'P + PA) - I", ms::LmiExpression(n).lyapunov(pv, a, -1).identity(-1));
     const auto r = ms::solve_lmi(p);
-    ASSERT_TRUE(ms::has_solution(r.status)) << "case " << c << ": " << r.message;
+    ASSERT_TRUE(r.success()) << "case " << c << ": " << r.solver_message;
     const Eigen::MatrixXd got = ms::symmetric_value(p, pv, r);
     const double scale = 1 + got.norm();
     EXPECT_GE(min_eig(got), 1 - 1e-6 * scale) << "case " << c;
@@ -136,7 +136,7 @@ TEST(LmiProblem, NonHurwitzLyapunovLmiIsInfeasible) {
     p.add_lmi("P - I", ms::LmiExpression(n).matrix(pv).identity(-1));
     p.add_lmi("-(A'P + PA) - I", ms::LmiExpression(n).lyapunov(pv, a, -1).identity(-1));
     const auto r = ms::solve_lmi(p);
-    EXPECT_EQ(r.status, ms::LmiStatus::infeasible) << "case " << c << ": " << r.message;
+    EXPECT_EQ(r.status, ms::Status::infeasible) << "case " << c << ": " << r.solver_message;
     EXPECT_EQ(r.solver_code, 2) << "case " << c;
   }
 }
@@ -148,7 +148,7 @@ TEST(LmiProblem, UnboundedObjectiveIsReported) {
   const auto t = p.add_scalar("t");
   p.add_objective(t, -1);  // maximise t s.t. tI ⪰ M: t has no upper limit
   p.add_lmi("tI - M", ms::LmiExpression(2).scalar(t).constant(-m));
-  EXPECT_EQ(ms::solve_lmi(p).status, ms::LmiStatus::unbounded);
+  EXPECT_EQ(ms::solve_lmi(p).status, ms::Status::diverging);
 }
 
 TEST(LmiProblem, SparseExpansionMatchesDenseFormulas) {
@@ -225,7 +225,7 @@ TEST(LmiProblem, PrintsNothingAndIgnoresAParamFileInTheWorkingDirectory) {
   std::filesystem::current_path(here);
   std::filesystem::remove_all(dir);
   EXPECT_EQ(out, "");
-  EXPECT_EQ(r.status, ms::LmiStatus::optimal) << r.message;
+  EXPECT_EQ(r.status, ms::Status::solved) << r.solver_message;
   EXPECT_NEAR(r.objective, max_eig(m), 1e-6);
   EXPECT_GT(r.iterations, 1);
 }

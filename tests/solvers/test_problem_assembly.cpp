@@ -8,7 +8,7 @@
 
 namespace {
 
-using namespace mast::nlp;
+using namespace mast::solvers;
 
 // g = [a0 * b1, b0 + 2 a1]: touches b before a.
 struct Coupling {

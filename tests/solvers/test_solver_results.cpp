@@ -13,7 +13,7 @@
 
 namespace {
 
-using namespace mast::nlp;
+using namespace mast::solvers;
 using mast::problems::reference::Bounds;
 
 struct Sum {
@@ -54,7 +54,7 @@ TEST(SolverResults, InfeasibleProblemIsNeverASuccess) {
     EXPECT_GT(r.max_violation, 0.9);  // at best x = (1, 1): short by 1
     EXPECT_EQ(r.worst_constraint, "reach[0]");
   }
-  EXPECT_EQ(make_solver("ipopt")->solve(p).status, Status::Infeasible);
+  EXPECT_EQ(make_solver("ipopt")->solve(p).status, Status::infeasible);
 }
 
 TEST(SolverResults, CountersAndMessagesAreFilled) {
@@ -62,7 +62,7 @@ TEST(SolverResults, CountersAndMessagesAreFilled) {
   for (const char* name : {"ipopt", "nlopt-slsqp"}) {
     const Result res = make_solver(name)->solve(r.problem);
     SCOPED_TRACE(name);
-    EXPECT_EQ(res.status, Status::Solved);
+    EXPECT_EQ(res.status, Status::solved);
     EXPECT_EQ(res.solver, name);
     EXPECT_GT(res.iterations, 0);
     EXPECT_GT(res.evaluations, 0);
@@ -81,7 +81,7 @@ class ClaimsSuccess final : public Solver {
  private:
   Result do_solve(const Problem& p) const override {
     Result r;
-    r.status = Status::Solved;
+    r.status = Status::solved;
     r.solver_message = "converged (trust me)";
     r.x = p.initial_point();
     return r;
@@ -90,7 +90,7 @@ class ClaimsSuccess final : public Solver {
 
 TEST(SolverResults, FeasibilityIsMeasuredNotTrusted) {
   const Result r = ClaimsSuccess().solve(infeasible_problem());
-  EXPECT_EQ(r.status, Status::Infeasible);
+  EXPECT_EQ(r.status, Status::infeasible);
   EXPECT_EQ(r.worst_constraint, "reach[0]");
   EXPECT_NEAR(r.max_violation, 2.6, 1e-12);
   EXPECT_NEAR(r.f, 2 * 1.8 * 1.8, 1e-12);  // re-evaluated by the interface
@@ -101,11 +101,11 @@ TEST(SolverResults, FeasibilityIsMeasuredNotTrusted) {
 
 TEST(SolverResults, GlobalMethodEndingInfeasibleIsReportedAsInfeasible) {
   // ISRES holds hs040's three equalities only loosely; its budget end is not a success here.
-  const auto r = mast::problems::reference::hs040(Bounds::SearchBox);
+  const auto r = mast::problems::reference::hs040(Bounds::search_box);
   SolverOptions o;
   o.max_evaluations = 20000;
   const Result res = make_solver("nlopt-isres", o)->solve(r.problem);
-  EXPECT_EQ(res.status, Status::Infeasible) << res.message;
+  EXPECT_EQ(res.status, Status::infeasible) << res.message;
   EXPECT_EQ(res.solver_code, 5);  // NLOPT_MAXEVAL_REACHED
   EXPECT_NE(res.worst_constraint.find("hs040_equalities["), std::string::npos);
 }
@@ -132,7 +132,7 @@ TEST(SolverResults, ExceptionsInCallbacksBecomeFailedWithTheMessage) {
                            "nlopt-isres", "nlopt-direct", "nlopt-crs2"}) {
     const Result r = make_solver(name)->solve(p);
     SCOPED_TRACE(std::string(name) + ": " + r.solver_message);
-    EXPECT_EQ(r.status, Status::Failed);
+    EXPECT_EQ(r.status, Status::failed);
     EXPECT_NE(r.message.find("model evaluated outside its range"), std::string::npos) << r.message;
   }
 }
@@ -155,7 +155,7 @@ TEST(SolverResults, ExceptionInTheFirstJacobianIsReported) {
   p.add_constraint(std::make_shared<ThrowingJacobian>());
   for (const char* name : {"ipopt", "nlopt-slsqp", "nlopt-ccsaq"}) {
     const Result r = make_solver(name)->solve(p);
-    EXPECT_EQ(r.status, Status::Failed) << name;
+    EXPECT_EQ(r.status, Status::failed) << name;
     EXPECT_NE(r.message.find("jacobian not available"), std::string::npos)
         << name << ": " << r.message;
   }
@@ -167,20 +167,20 @@ TEST(SolverResults, BudgetsStopTheSolve) {
   few_evaluations.max_evaluations = 5;
   for (const char* name : {"ipopt", "nlopt-slsqp", "nlopt-cobyla"}) {
     const Result res = make_solver(name, few_evaluations)->solve(r.problem);
-    EXPECT_EQ(res.status, Status::MaxEvaluations) << name << ": " << res.message;
+    EXPECT_EQ(res.status, Status::max_evaluations) << name << ": " << res.message;
     EXPECT_GE(res.evaluations, 5) << name;
     EXPECT_FALSE(res.success());
   }
   SolverOptions few_iterations;
   few_iterations.max_iterations = 3;
   const Result res = make_solver("ipopt", few_iterations)->solve(r.problem);
-  EXPECT_EQ(res.status, Status::MaxIterations);
+  EXPECT_EQ(res.status, Status::max_iterations);
   EXPECT_EQ(res.iterations, 3);
 
   SolverOptions no_time;
   no_time.max_time_s = 1e-9;
   for (const char* name : {"ipopt", "nlopt-slsqp"})
-    EXPECT_EQ(make_solver(name, no_time)->solve(r.problem).status, Status::MaxTime) << name;
+    EXPECT_EQ(make_solver(name, no_time)->solve(r.problem).status, Status::max_time) << name;
 }
 
 TEST(SolverResults, InvalidOptionsAreReportedNotThrown) {
@@ -188,7 +188,7 @@ TEST(SolverResults, InvalidOptionsAreReportedNotThrown) {
   bad.tolerance = -1.0;
   for (const std::string& name : solver_names()) {
     const Result r = make_solver(name, bad)->solve(mast::problems::reference::hs071().problem);
-    EXPECT_EQ(r.status, Status::InvalidProblem) << name;
+    EXPECT_EQ(r.status, Status::invalid_problem) << name;
     EXPECT_EQ(r.message, "SolverOptions.tolerance = -1 must be > 0") << name;
   }
   SolverOptions no_evaluations;
@@ -196,11 +196,11 @@ TEST(SolverResults, InvalidOptionsAreReportedNotThrown) {
   EXPECT_EQ(make_solver("nlopt-cobyla", no_evaluations)
                 ->solve(mast::problems::reference::hs071().problem)
                 .status,
-            Status::InvalidProblem);
+            Status::invalid_problem);
 }
 
 TEST(SolverResults, SeededStochasticMethodsAreReproducible) {
-  const auto r = mast::problems::reference::hs035(Bounds::SearchBox);
+  const auto r = mast::problems::reference::hs035(Bounds::search_box);
   SolverOptions o;
   o.max_evaluations = 5000;
   o.seed = 7;
@@ -242,13 +242,13 @@ TEST(SolverResults, LinearConstraintFormulationReachesTheSameOptimum) {
   EXPECT_EQ(p.jacobian_structure().size(), 10u);  // the two zeros of row 2 are not structural
   for (const char* name : {"ipopt", "nlopt-slsqp", "nlopt-mma"}) {
     const Result r = make_solver(name)->solve(p);
-    EXPECT_EQ(r.status, Status::Solved) << name;
+    EXPECT_EQ(r.status, Status::solved) << name;
     EXPECT_NEAR(r.f, -103.0 / 22.0, 1e-6 * 103.0 / 22.0) << name;
   }
 }
 
 TEST(SolverResults, EveryStatusHasAName) {
-  for (int s = 0; s <= static_cast<int>(Status::Failed); ++s)
+  for (int s = 0; s <= static_cast<int>(Status::failed); ++s)
     EXPECT_NE(to_string(static_cast<Status>(s)), "unknown");
 }
 

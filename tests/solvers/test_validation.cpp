@@ -10,7 +10,7 @@
 
 namespace {
 
-using namespace mast::nlp;
+using namespace mast::solvers;
 
 struct Square {
   template <class T>
@@ -186,7 +186,7 @@ TEST(Validation, SolveReportsInvalidProblemWithTheMessage) {
                                        Eigen::VectorXd::Ones(1), Square{}));
   for (const std::string& name : solver_names()) {
     const Result r = make_solver(name)->solve(p);
-    EXPECT_EQ(r.status, Status::InvalidProblem) << name;
+    EXPECT_EQ(r.status, Status::invalid_problem) << name;
     EXPECT_FALSE(r.success());
     expect_contains(r.message, "constraint block 'ring' touches unknown variable block 'y'");
     EXPECT_EQ(r.solver, name);
@@ -200,7 +200,7 @@ TEST(Capabilities, GlobalMethodsNeedFiniteBounds) {
   p.add_cost(autodiff_cost("total", {{"x", 2}}, Sum{}));
   for (const char* name : {"nlopt-isres", "nlopt-direct", "nlopt-crs2"}) {
     const Result r = make_solver(name)->solve(p);
-    EXPECT_EQ(r.status, Status::InvalidProblem);
+    EXPECT_EQ(r.status, Status::invalid_problem);
     expect_contains(r.message, std::string(name) + " needs finite bounds");
     expect_contains(r.message, "variable block 'x' entry 1 has [-inf, 1]");
   }
@@ -213,7 +213,7 @@ TEST(Capabilities, EqualitiesAndConstraintsRejectedByMethodsThatCannotTakeThem) 
                                        Eigen::VectorXd::Constant(1, 0.25), Square{}));
   for (const char* name : {"nlopt-mma", "nlopt-ccsaq"}) {
     const Result r = make_solver(name)->solve(p);
-    EXPECT_EQ(r.status, Status::InvalidProblem);
+    EXPECT_EQ(r.status, Status::invalid_problem);
     expect_contains(r.message, std::string(name) + " cannot take equality constraints");
     expect_contains(r.message, "constraint block 'pin' row 0");
   }
@@ -221,7 +221,7 @@ TEST(Capabilities, EqualitiesAndConstraintsRejectedByMethodsThatCannotTakeThem) 
   q.add_constraint(autodiff_constraint("cap", {{"x", 2}}, Eigen::VectorXd::Constant(1, -kInf),
                                        Eigen::VectorXd::Constant(1, 0.5), Square{}));
   const Result r = make_solver("nlopt-bobyqa")->solve(q);
-  EXPECT_EQ(r.status, Status::InvalidProblem);
+  EXPECT_EQ(r.status, Status::invalid_problem);
   expect_contains(r.message,
                   "nlopt-bobyqa takes variable bounds only; constraint block 'cap' row 0");
   // A row bounded on neither side constrains nothing and is accepted by bound-only methods.

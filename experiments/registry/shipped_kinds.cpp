@@ -1,3 +1,5 @@
+#include "mast/experiments/registry/shipped_kinds.hpp"
+
 #include "mast/experiments/consensus/consensus_ch6_kinds.hpp"
 #include "mast/experiments/consensus_tracking/consensus_kinds.hpp"
 #include "mast/experiments/protocol/protocol_kinds.hpp"
@@ -5,15 +7,14 @@
 #include "mast/experiments/quadrotor/k_theta_identification_experiment.hpp"
 #include "mast/experiments/quadrotor/k_theta_tuning_experiment.hpp"
 #include "mast/experiments/quadrotor/sampling_limit_experiment.hpp"
-#include "mast/experiments/runner/experiment.hpp"
 #include "mast/experiments/time_optimal/grid_experiment.hpp"
 #include "mast/experiments/traffic/traffic_kinds.hpp"
 #include "mast/experiments/traffic_fit/traffic_fit_kinds.hpp"
 
 namespace mast::experiments {
 
-const std::vector<ExperimentKind>& experiment_kinds() {
-  static const std::vector<ExperimentKind> kinds = {time_optimal_grid_kind(),
+const ExperimentKinds& shipped_experiment_kinds() {
+  static const ExperimentKinds kinds = {time_optimal_grid_kind(),
       consensus_pair_kind(), consensus_formation_kind(), consensus_sampling_kind(), quadrotor_approximation_kind(),
       k_theta_identification_kind(), k_theta_tuning_kind(),
       quadrotor_sampling_limit_kind(), consensus_exchange_rate_kind(), consensus_static_graphs_kind(),

@@ -3,9 +3,9 @@
 #include <cmath>
 #include <random>
 
-#include "mast/fitting/data/csv_table.hpp"
+#include "mast/common/csv_table.hpp"
 
-using mast::fitting::CsvTable;
+using mast::common::CsvTable;
 
 TEST(CsvTable, RoundTripsDoublesExactly) {
   CsvTable t({"t", "x"});
