@@ -27,14 +27,27 @@ std::string type_name(const toml::node& node) {
   }
 }
 
+// A value on one line, whatever its size: an error message is one line. Strings have their
+// line breaks escaped; arrays are written inline, the elements past the first few elided.
 std::string render(const toml::node& node) {
   std::ostringstream out;
   if (auto s = node.as_string()) {
-    out << '"' << s->get() << '"';
+    out << '"';
+    for (char c : s->get()) {
+      if (c == '\n') out << "\\n";
+      else if (c == '\r') out << "\\r";
+      else if (c == '\t') out << "\\t";
+      else out << c;
+    }
+    out << '"';
   } else if (node.is_table()) {
     out << "{...}";
-  } else if (node.is_array()) {
-    out << toml::toml_formatter{*node.as_array()};
+  } else if (auto a = node.as_array()) {
+    constexpr std::size_t shown = 6;
+    out << "[";
+    for (std::size_t i = 0; i < a->size() && i < shown; ++i) out << (i ? ", " : "") << render(*a->get(i));
+    if (a->size() > shown) out << ", ... (" << a->size() << " elements)";
+    out << "]";
   } else {
     node.visit([&](auto&& v) {
       if constexpr (toml::is_value<decltype(v)>) out << v;
@@ -138,6 +151,20 @@ void ConfigTable::fail(const std::string& key, const std::string& what) const {
   throw InputError(where(key) + ": key '" + path_of(key) + "' = " + value_text(key) + " " + what);
 }
 
+void ConfigTable::fail_element(const std::string& key, const std::vector<std::size_t>& index,
+                               const std::string& what) const {
+  const toml::node* node = table_->get(key);
+  std::string path = path_of(key);
+  for (std::size_t i : index) {
+    const toml::array* a = node ? node->as_array() : nullptr;
+    node = a ? a->get(i) : nullptr;
+    path.append(1, '[').append(std::to_string(i)).append(1, ']');  // (a "[" + string temporary trips GCC 12 -Wrestrict)
+  }
+  if (!node) fail(key, what);  // no such element: the message names the whole key
+  throw InputError(position(state_->source_name, node->source()) + ": key '" + path + "' = " + render(*node) +
+                   " " + what);
+}
+
 double ConfigTable::to_number(const std::string& key, const toml::node& node) const {
   if (auto v = node.as_floating_point()) return v->get();
   if (auto v = node.as_integer()) return static_cast<double>(v->get());
@@ -214,7 +241,7 @@ std::vector<std::string> ConfigTable::strings(const std::string& key, std::size_
   for (std::size_t i = 0; i < arr->size(); ++i) {
     const toml::node& el = *arr->get(i);
     auto str = el.as_string();
-    if (!str) fail(key, "has element " + std::to_string(i) + " that is " + type_name(el) + ", expected a string");
+    if (!str) fail_element(key, {i}, "is " + type_name(el) + ", expected a string");
     out.push_back(str->get());
   }
   return out;
@@ -240,12 +267,8 @@ std::vector<double> ConfigTable::numbers(const std::string& key, const Range& ra
     double v = 0;
     if (auto f = el.as_floating_point()) v = f->get();
     else if (auto n = el.as_integer()) v = static_cast<double>(n->get());
-    else fail(key, "has element " + std::to_string(i) + " that is " + type_name(el) +
-                   ", expected a number");
-    if (!range.contains(v)) {
-      fail(key, "has element " + std::to_string(i) + " = " + render(el) +
-                " out of range: " + range.describe());
-    }
+    else fail_element(key, {i}, "is " + type_name(el) + ", expected a number");
+    if (!range.contains(v)) fail_element(key, {i}, "is out of range: " + range.describe());
     out.push_back(v);
   }
   return out;
@@ -271,13 +294,11 @@ std::vector<std::vector<double>> ConfigTable::matrix(const std::string& key) con
   for (std::size_t r = 0; r < rows->size(); ++r) {
     auto row = rows->get(r)->as_array();
     if (!row || row->empty()) {
-      fail(key, "has row " + std::to_string(r + 1) + " that is " + type_name(*rows->get(r)) +
-                ", expected a non-empty array of numbers");
+      fail_element(key, {r}, "is " + type_name(*rows->get(r)) + ", expected a non-empty array of numbers (a row)");
     }
     if (!out.empty() && row->size() != out.front().size()) {
-      fail(key, "has row " + std::to_string(r + 1) + " with " + std::to_string(row->size()) +
-                " elements, row 1 has " + std::to_string(out.front().size()) +
-                " (a matrix needs rows of equal length)");
+      fail_element(key, {r}, "is a row of " + std::to_string(row->size()) + " elements, row 0 has " +
+                                 std::to_string(out.front().size()) + " (a matrix needs rows of equal length)");
     }
     std::vector<double> values;
     for (std::size_t c = 0; c < row->size(); ++c) {
@@ -285,12 +306,8 @@ std::vector<std::vector<double>> ConfigTable::matrix(const std::string& key) con
       double v = 0;
       if (auto f = el.as_floating_point()) v = f->get();
       else if (auto n = el.as_integer()) v = static_cast<double>(n->get());
-      else fail(key, "has row " + std::to_string(r + 1) + " column " + std::to_string(c + 1) +
-                     " that is " + type_name(el) + ", expected a number");
-      if (!std::isfinite(v)) {
-        fail(key, "has row " + std::to_string(r + 1) + " column " + std::to_string(c + 1) + " = " +
-                  render(el) + ", expected a finite number");
-      }
+      else fail_element(key, {r, c}, "is " + type_name(el) + ", expected a number");
+      if (!std::isfinite(v)) fail_element(key, {r, c}, "is not a finite number");
       values.push_back(v);
     }
     out.push_back(std::move(values));

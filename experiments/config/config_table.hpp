@@ -69,8 +69,13 @@ class ConfigTable {
   std::string path_of(const std::string& key) const;
   const std::string& source_name() const { return state_->source_name; }
 
-  /// Throws InputError "<file:line:col>: key '<path>' = <value> <what>".
+  /// Throws InputError "<file:line:col>: key '<path>' = <value> <what>", on one line (a long
+  /// array is shortened).
   [[noreturn]] void fail(const std::string& key, const std::string& what) const;
+  /// The same for one element of an array value, at the element's own position:
+  /// "<file:line:col>: key 'grid.kx[3]' = -1 <what>"; index {r, c} names an element of a row.
+  [[noreturn]] void fail_element(const std::string& key, const std::vector<std::size_t>& index,
+                                 const std::string& what) const;
 
  private:
   struct State {

@@ -21,14 +21,15 @@ std::vector<std::pair<int, int>> read_edges(const ConfigTable& table, const std:
   std::vector<std::pair<int, int>> edges;
   const auto rows = table.matrix(key);
   for (std::size_t k = 0; k < rows.size(); ++k) {
-    if (rows[k].size() != 2) table.fail(key, "has rows of " + std::to_string(rows[k].size()) + " ids, expected pairs [i, j]");
-    for (double id : rows[k]) {
+    if (rows[k].size() != 2) table.fail_element(key, {k}, "has " + std::to_string(rows[k].size()) + " ids, expected a pair [i, j]");
+    for (std::size_t j = 0; j < 2; ++j) {
+      const double id = rows[k][j];
       if (id != std::floor(id) || id < 0 || id >= agents) {
-        table.fail(key, "has edge " + std::to_string(k + 1) + " with id " + std::to_string(id) +
-                            ", expected an integer agent id in [0, " + std::to_string(agents - 1) + "]");
+        table.fail_element(key, {k, j}, "is not a valid agent id (expected an integer in [0, " +
+                                            std::to_string(agents - 1) + "])");
       }
     }
-    if (rows[k][0] == rows[k][1]) table.fail(key, "has edge " + std::to_string(k + 1) + " from an agent to itself");
+    if (rows[k][0] == rows[k][1]) table.fail_element(key, {k}, "is an edge from an agent to itself");
     edges.emplace_back(static_cast<int>(rows[k][0]), static_cast<int>(rows[k][1]));
   }
   return edges;

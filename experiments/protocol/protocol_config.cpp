@@ -60,7 +60,7 @@ dp::ChannelOptions read_channel(const ConfigTable& root) {
   o.bit_rate = t->number_or("bit_rate_bps", o.bit_rate, Range{0.0, 1e10, false, true});
   if (t->has("walls_m"))
     for (const auto& w : t->matrix("walls_m")) {
-      if (w.size() != 4) t->fail("walls_m", "rows must be [x1, y1, x2, y2]");
+      if (w.size() != 4) t->fail_element("walls_m", {o.walls.size()}, "is not a row [x1, y1, x2, y2]");
       o.walls.push_back({{w[0], w[1]}, {w[2], w[3]}});
     }
   if (const auto l = t->optional_table("loss")) o.loss = read_loss(*l);

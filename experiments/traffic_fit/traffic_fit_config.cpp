@@ -19,9 +19,10 @@ const Range kAngle{0.0, 180.0, false, false};
 std::vector<int> ids(const ConfigTable& t, const std::string& key) {
   std::vector<int> out;
   if (!t.has(key)) return out;
-  for (double v : t.numbers(key, Range::any())) {
-    if (v != std::floor(v)) t.fail(key, "must hold integer vehicle ids");
-    out.push_back(static_cast<int>(v));
+  const auto values = t.numbers(key, Range::any());
+  for (std::size_t i = 0; i < values.size(); ++i) {
+    if (values[i] != std::floor(values[i])) t.fail_element(key, {i}, "is not an integer vehicle id");
+    out.push_back(static_cast<int>(values[i]));
   }
   return out;
 }
@@ -49,15 +50,16 @@ problems::TrafficParameterValues read_parameter_values(const std::optional<Confi
 
 std::vector<problems::TrafficParameter> read_free_parameters(const ConfigTable& fit) {
   std::vector<problems::TrafficParameter> out;
-  for (const std::string& name : fit.strings("parameters")) {
+  const auto names = fit.strings("parameters");
+  for (std::size_t i = 0; i < names.size(); ++i) {
     problems::TrafficParameter p{};
     try {
-      p = problems::traffic_parameter(name);
+      p = problems::traffic_parameter(names[i]);
     } catch (const std::invalid_argument& e) {
-      fit.fail("parameters", e.what());
+      fit.fail_element("parameters", {i}, e.what());
     }
     for (auto q : out)
-      if (q == p) fit.fail("parameters", "names '" + name + "' twice");
+      if (q == p) fit.fail_element("parameters", {i}, "is named twice");
     out.push_back(p);
   }
   return out;

@@ -56,13 +56,13 @@ TEST(CertifyCommand, NonHurwitzModeIsNamedWithLineAndRightmostEigenvalue) {
 
 TEST(CertifyCommand, MalformedMatricesAndFamiliesAreRejectedWithTheKey) {
   const std::vector<std::pair<std::string, std::string>> cases = {
-      {"[[modes]]\nA = [[0.0, 1.0], [-1.0]]\n", "row 2 with 1 elements"},
+      {"[[modes]]\nA = [[0.0, 1.0], [-1.0]]\n", "'modes[0].A[1]' = [-1.0] is a row of 1 elements"},
       {"[[modes]]\nA = [[0.0, 1.0, 2.0], [-1.0, -1.0, 0.0]]\n", "expected a square matrix"},
       {"[[modes]]\nA = [[-1.0]]\n[[modes]]\nA = [[-1.0, 0.0], [0.0, -1.0]]\n", "every mode must be 1x1"},
       {"[family]\nkind = \"consensus\"\ndamping = 1.0\nagents = 3\n[[family.graphs]]\nedges = [[0, 1]]\n",
        "not connected"},
       {"[family]\nkind = \"consensus\"\ndamping = 1.0\nagents = 3\n[[family.graphs]]\nedges = [[0, 3]]\n",
-       "id 3"},
+       "edges[0][1]' = 3 is not a valid agent id"},
       {"[family]\nkind = \"swarm\"\ndamping = 1.0\nagents = 3\n", "kind"},
       {"[[modes]]\nA = [[-1.0]]\n[certificate]\nlmi_max_dimensions = 3\n", "unknown key"},
   };

@@ -70,7 +70,7 @@ TEST(ConfigTable, SyntaxErrorHasPosition) {
 TEST(ConfigTable, ArrayElementsAreCheckedOneByOne) {
   auto c = ConfigTable::parse("v = [1, -2, 3]\n", "a.toml");
   const std::string msg = error_of([&] { c.numbers("v", Range::positive()); });
-  EXPECT_NE(msg.find("element 1 = -2"), std::string::npos) << msg;
+  EXPECT_NE(msg.find("a.toml:1:9: key 'v[1]' = -2 is out of range: must be > 0"), std::string::npos) << msg;
   EXPECT_NE(error_of([&] { c.numbers("v", Range::any(), 2, 2); }).find("has 3 elements, expected 2"),
             std::string::npos);
 }
@@ -87,4 +87,37 @@ TEST(ConfigTable, ArraysOfTablesAreWalkedForUnknownKeys) {
   const std::string msg = error_of([&] { c.finish(); });
   EXPECT_NE(msg.find("unknown key 'p[1].y'"), std::string::npos) << msg;
   EXPECT_NE(msg.find("t.toml:5:1"), std::string::npos) << msg;
+}
+
+// An error in one element of a long, multi-line array is one line naming the element itself: its
+// own line and column, and its index in the key.
+TEST(ConfigTable, ElementErrorsAreOneLineAtTheElement) {
+  const std::string text =
+      "[grid]\n"
+      "kx = [\n"
+      "  0.0, 1.0,\n"
+      "  2.0,\n"
+      "       -1, 4.0, 5.0, 6.0, 7.0, 8.0, 9.0\n"
+      "]\n"
+      "names = [\"a\",\n  3]\n"
+      "A = [[1.0, 2.0],\n     [3.0, \"x\"],\n     [5.0]]\n"
+      "B = [[1.0, 2.0],\n     [3.0]]\n";
+  auto c = ConfigTable::parse(text, "file.toml");
+  auto g = c.table("grid");
+  const std::string kx = error_of([&] { g.numbers("kx", Range::non_negative()); });
+  EXPECT_EQ(kx, "file.toml:5:8: key 'grid.kx[3]' = -1 is out of range: must be >= 0");
+  const std::string names = error_of([&] { g.strings("names"); });
+  EXPECT_EQ(names, "file.toml:8:3: key 'grid.names[1]' = 3 is an integer, expected a string");
+  const std::string a = error_of([&] { g.matrix("A"); });
+  EXPECT_EQ(a, "file.toml:10:11: key 'grid.A[1][1]' = \"x\" is a string, expected a number");
+  const std::string b = error_of([&] { g.matrix("B"); });
+  EXPECT_EQ(b.rfind("file.toml:12:6: key 'grid.B[1]' = [3.0] is a row of 1 elements, row 0 has 2", 0), 0u) << b;
+  // A failure of the whole array (its length) prints the array on one line, shortened.
+  const std::string whole = error_of([&] { g.numbers("kx", Range::any(), 2, 3); });
+  EXPECT_EQ(whole, "file.toml:2:1: key 'grid.kx' = [0.0, 1.0, 2.0, -1, 4.0, 5.0, ... (10 elements)] "
+                   "has 10 elements, expected between 2 and 3");
+  for (const auto& m : {kx, names, a, b, whole}) EXPECT_EQ(m.find('\n'), std::string::npos) << m;
+  // fail_element is there for the callers' own checks of an element.
+  const std::string own = error_of([&] { g.fail_element("kx", {2}, "is not allowed here"); });
+  EXPECT_EQ(own, "file.toml:4:3: key 'grid.kx[2]' = 2.0 is not allowed here");
 }
