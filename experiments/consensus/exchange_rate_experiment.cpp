@@ -27,6 +27,7 @@ struct ExchangeSetup {
   double duration = 400;  // s
   int substeps = 50;
   double converged_fraction = 1e-2;
+  bool has_thesis = false;  // the [thesis] table is optional: without it, no thesis column
   std::vector<double> thesis_converging_hz, thesis_failing_hz;
   double thesis_point[2] = {0, 0};
   double thesis_time = 0;
@@ -37,18 +38,20 @@ class ExchangeRateExperiment : public Experiment {
   explicit ExchangeRateExperiment(ExchangeSetup s) : s_(std::move(s)) {}
 
   nlohmann::json inputs() const override {
-    return {{"network", s_.net.inputs()},
-            {"exchange",
-             {{"rates_hz", s_.rates_hz},
-              {"duration_s", s_.duration},
-              {"rk4_substeps", s_.substeps},
-              {"converged_fraction", s_.converged_fraction}}},
-            {"thesis",
-             {{"section", "6.3.2, Experiment 5"},
-              {"converging_rates_hz", s_.thesis_converging_hz},
-              {"failing_rates_hz", s_.thesis_failing_hz},
-              {"consensus_point_m", {s_.thesis_point[0], s_.thesis_point[1]}},
-              {"consensus_time_s", s_.thesis_time}}}};
+    nlohmann::json j = {{"network", s_.net.inputs()},
+                        {"exchange",
+                         {{"rates_hz", s_.rates_hz},
+                          {"duration_s", s_.duration},
+                          {"rk4_substeps", s_.substeps},
+                          {"converged_fraction", s_.converged_fraction}}}};
+    if (s_.has_thesis) {
+      j["thesis"] = {{"section", "6.3.2, Experiment 5"},
+                     {"converging_rates_hz", s_.thesis_converging_hz},
+                     {"failing_rates_hz", s_.thesis_failing_hz},
+                     {"consensus_point_m", {s_.thesis_point[0], s_.thesis_point[1]}},
+                     {"consensus_time_s", s_.thesis_time}};
+    }
+    return j;
   }
 
   ExperimentResult run() const override {
@@ -58,16 +61,19 @@ class ExchangeRateExperiment : public Experiment {
     const double px = dynamics::consensus_point(L, s_.net.p0.col(0), s_.net.v0.col(0), gamma);
     const double py = dynamics::consensus_point(L, s_.net.p0.col(1), s_.net.v0.col(1), gamma);
 
-    fitting::CsvTable table({"rate_hz", "period_s", "spectral_radius", "predicted_converges",
-                             "initial_disagreement_m", "final_disagreement_m",
-                             "measured_rate_per_period", "simulated_converges", "agree",
-                             "consensus_time_s", "thesis_converges"});
+    std::vector<std::string> columns = {"rate_hz", "period_s", "spectral_radius", "predicted_converges",
+                                        "initial_disagreement_m", "final_disagreement_m",
+                                        "measured_rate_per_period", "simulated_converges", "agree",
+                                        "consensus_time_s"};
+    if (s_.has_thesis) columns.push_back("thesis_converges");
+    fitting::CsvTable table(columns);
     fitting::CsvTable traces({"rate_hz", "t_s", "disagreement_m", "max_speed_mps"});
     std::ostringstream md;
     md << "Critical data-exchange rate " << fixed(crit.rate, 4) << " Hz (period "
        << fixed(crit.period, 4) << " s, first failing mode mu = " << fixed(crit.mu, 4) << ")\n\n"
        << "| rate (Hz) | period (s) | spectral radius | predicted | simulated | agree | consensus "
-          "time (s) | thesis |\n|---|---|---|---|---|---|---|---|\n";
+          "time (s) |"
+       << (s_.has_thesis ? " thesis |\n|---|---|---|---|---|---|---|---|\n" : "\n|---|---|---|---|---|---|---|\n");
     nlohmann::json rows = nlohmann::json::array();
     bool all_agree = true, converging_above = false, failing_below = false;
     for (double rate : s_.rates_hz) {
@@ -108,13 +114,16 @@ class ExchangeRateExperiment : public Experiment {
       const bool in_fail = std::find(s_.thesis_failing_hz.begin(), s_.thesis_failing_hz.end(),
                                      rate) != s_.thesis_failing_hz.end();
       const double thesis = in_conv ? 1.0 : in_fail ? 0.0 : NAN;
-      table.add_row({rate, h, rho, predicted ? 1.0 : 0.0, d0, dN, measured, simulated ? 1.0 : 0.0,
-                     agree ? 1.0 : 0.0, t_consensus, thesis});
+      std::vector<double> row = {rate, h, rho, predicted ? 1.0 : 0.0, d0, dN, measured, simulated ? 1.0 : 0.0,
+                                 agree ? 1.0 : 0.0, t_consensus};
+      if (s_.has_thesis) row.push_back(thesis);
+      table.add_row(row);
       md << "| " << rate << " | " << fixed(h, 3) << " | " << fixed(rho, 4) << " | "
          << (predicted ? "converges" : "fails") << " | " << (simulated ? "converges" : "fails")
-         << " | " << (agree ? "yes" : "NO") << " | " << fixed(t_consensus) << " | "
-         << (in_conv ? "converges" : in_fail ? "fails" : "-") << " |\n";
-      rows.push_back({{"rate_hz", rate},
+         << " | " << (agree ? "yes" : "NO") << " | " << fixed(t_consensus) << " |";
+      if (s_.has_thesis) md << " " << (in_conv ? "converges" : in_fail ? "fails" : "-") << " |";
+      md << "\n";
+      nlohmann::json entry = {{"rate_hz", rate},
                       {"period_s", h},
                       {"spectral_radius", rho},
                       {"predicted", predicted ? "converges" : "fails"},
@@ -123,8 +132,9 @@ class ExchangeRateExperiment : public Experiment {
                       {"initial_disagreement_m", d0},
                       {"final_disagreement_m", number_or_null(dN)},
                       {"measured_rate_per_period", number_or_null(measured)},
-                      {"consensus_time_s", number_or_null(t_consensus)},
-                      {"thesis", in_conv ? "converges" : in_fail ? "fails" : "not reported"}});
+                      {"consensus_time_s", number_or_null(t_consensus)}};
+      if (s_.has_thesis) entry["thesis"] = in_conv ? "converges" : in_fail ? "fails" : "not reported";
+      rows.push_back(entry);
     }
     ExperimentResult result;
     result.tables = {{"exchange_rates.csv", table}, {"disagreement.csv", traces}};
@@ -134,11 +144,11 @@ class ExchangeRateExperiment : public Experiment {
                       {"critical_period_s", crit.period},
                       {"critical_mode_mu", crit.mu},
                       {"predicted_consensus_point_m", {px, py}},
-                      {"thesis_consensus_point_m", {s_.thesis_point[0], s_.thesis_point[1]}},
                       {"rates", rows},
                       {"verdicts_agree", all_agree},
                       {"converges_above_critical", converging_above},
                       {"fails_below_critical", failing_below}};
+    if (s_.has_thesis) result.outputs["thesis_consensus_point_m"] = {s_.thesis_point[0], s_.thesis_point[1]};
     result.success = all_agree && converging_above && failing_below;
     result.status = result.success
                         ? "simulation converges above the critical rate and fails below it"
@@ -165,13 +175,15 @@ std::unique_ptr<Experiment> parse(const ConfigTable& root) {
     if (s.duration * r < 4) ex.fail("duration_s", "must hold at least 4 exchange periods at every rate");
     if (s.duration * r * s.substeps > 2e7) ex.fail("duration_s", "gives more than 2e7 RK4 steps at some rate");
   }
-  const ConfigTable th = root.table("thesis");
-  s.thesis_converging_hz = th.numbers("converging_rates_hz", Range::positive());
-  s.thesis_failing_hz = th.numbers("failing_rates_hz", Range::positive());
-  const auto pt = th.numbers("consensus_point_m", Range::any(), 2, 2);
-  s.thesis_point[0] = pt[0];
-  s.thesis_point[1] = pt[1];
-  s.thesis_time = th.number("consensus_time_s", Range::non_negative());
+  if (const auto th = root.optional_table("thesis")) {
+    s.has_thesis = true;
+    s.thesis_converging_hz = th->numbers("converging_rates_hz", Range::positive());
+    s.thesis_failing_hz = th->numbers("failing_rates_hz", Range::positive());
+    const auto pt = th->numbers("consensus_point_m", Range::any(), 2, 2);
+    s.thesis_point[0] = pt[0];
+    s.thesis_point[1] = pt[1];
+    s.thesis_time = th->number("consensus_time_s", Range::non_negative());
+  }
   return std::make_unique<ExchangeRateExperiment>(std::move(s));
 }
 

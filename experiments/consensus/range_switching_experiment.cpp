@@ -32,6 +32,7 @@ struct SwitchingSetup {
   dynamics::RangeSwitchingOptions options;
   double duration = 40, consensus_distance = 5;
   problems::DwellTimeCertificateOptions certificate;
+  bool has_thesis = false;  // the [thesis] table is optional: without it, no thesis fields
   Eigen::MatrixX2d thesis_final;
   double thesis_time = 0;
 };
@@ -49,7 +50,7 @@ class RangeSwitchingExperiment : public Experiment {
 
   nlohmann::json inputs() const override {
     const auto& o = s_.options;
-    return {{"network", s_.net.inputs()},
+    nlohmann::json j = {{"network", s_.net.inputs()},
             {"switching",
              {{"range_m", o.range},
               {"hysteresis", o.hysteresis},
@@ -61,11 +62,13 @@ class RangeSwitchingExperiment : public Experiment {
             {"certificate",
              {{"lyapunov", s_.certificate.lyapunov},
               {"lmi", s_.certificate.lmi},
-              {"lower_bound", s_.certificate.lower_bound}}},
-            {"thesis",
-             {{"table", "6.6"},
-              {"final_m", ch6::points_json(s_.thesis_final)},
-              {"consensus_time_s", s_.thesis_time}}}};
+              {"lower_bound", s_.certificate.lower_bound}}}};
+    if (s_.has_thesis) {
+      j["thesis"] = {{"table", "6.6"},
+                     {"final_m", ch6::points_json(s_.thesis_final)},
+                     {"consensus_time_s", s_.thesis_time}};
+    }
+    return j;
   }
 
   ExperimentResult run() const override {
@@ -172,13 +175,19 @@ class RangeSwitchingExperiment : public Experiment {
        << " s (Morse bound " << fixed(morse, 3) << " s, Lyapunov bound " << fixed(lyapunov, 3)
        << " s); shortest measured dwell between switches on a connected graph: "
        << fixed(min_connected_dwell, 3) << " s.\nTime to consensus (every pair within "
-       << fixed(s_.consensus_distance, 1) << " m): " << fixed(t_consensus) << " s (thesis "
-       << fixed(s_.thesis_time) << " s).\n\n| node | initial (m) | final (m) | thesis final (m) |\n|---|---|---|---|\n";
+       << fixed(s_.consensus_distance, 1) << " m): " << fixed(t_consensus) << " s";
+    if (s_.has_thesis) md << " (thesis " << fixed(s_.thesis_time) << " s)";
+    md << ".\n\n| node | initial (m) | final (m) |"
+       << (s_.has_thesis ? " thesis final (m) |\n|---|---|---|---|\n" : "\n|---|---|---|\n");
     for (int i = 0; i < n; ++i) {
       md << "| " << i + 1 << " | (" << fixed(s_.net.p0(i, 0)) << ", " << fixed(s_.net.p0(i, 1)) << ") | ("
-         << fixed(pf(i, 0)) << ", " << fixed(pf(i, 1)) << ") | ";
-      if (i < s_.thesis_final.rows()) md << "(" << fixed(s_.thesis_final(i, 0)) << ", " << fixed(s_.thesis_final(i, 1)) << ")";
-      md << " |\n";
+         << fixed(pf(i, 0)) << ", " << fixed(pf(i, 1)) << ") |";
+      if (s_.has_thesis) {
+        md << " ";
+        if (i < s_.thesis_final.rows()) md << "(" << fixed(s_.thesis_final(i, 0)) << ", " << fixed(s_.thesis_final(i, 1)) << ")";
+        md << " |";
+      }
+      md << "\n";
     }
 
     ExperimentResult result;
@@ -186,7 +195,6 @@ class RangeSwitchingExperiment : public Experiment {
     result.texts = {{"switching.md", md.str()},
                     {"plot_parameters.json",
                      nlohmann::json{{"switching_times_s", tr.switching_times()}}.dump(2) + "\n"}};
-    const Eigen::Vector2d thesis_mean = s_.thesis_final.colwise().mean().transpose();
     result.outputs = {{"completed", tr.completed},
                       {"message", tr.message},
                       {"t_final_s", tr.t_final},
@@ -201,9 +209,6 @@ class RangeSwitchingExperiment : public Experiment {
                       {"final_diameter_m", ch6::diameter(pf)},
                       {"consensus_time_s", number_or_null(t_consensus)},
                       {"max_speed_mps", max_speed},
-                      {"thesis_final_m", ch6::points_json(s_.thesis_final)},
-                      {"thesis_final_mean_m", {thesis_mean(0), thesis_mean(1)}},
-                      {"thesis_consensus_time_s", s_.thesis_time},
                       {"certificate", cert_json},
                       {"certified_dwell_time_s", number_or_null(certified)},
                       {"morse_dwell_time_s", number_or_null(morse)},
@@ -211,6 +216,12 @@ class RangeSwitchingExperiment : public Experiment {
                       {"final_minus_last_prediction_m", final_gap},
                       {"shortest_measured_connected_dwell_s", number_or_null(std::isfinite(min_connected_dwell) ? min_connected_dwell : NAN)},
                       {"measured_dwell_respects_certificate", dwell_ok}};
+    if (s_.has_thesis) {
+      const Eigen::Vector2d thesis_mean = s_.thesis_final.colwise().mean().transpose();
+      result.outputs["thesis_final_m"] = ch6::points_json(s_.thesis_final);
+      result.outputs["thesis_final_mean_m"] = {thesis_mean(0), thesis_mean(1)};
+      result.outputs["thesis_consensus_time_s"] = s_.thesis_time;
+    }
     result.success = tr.completed && ch6::diameter(pf) <= s_.consensus_distance;
     result.status = result.success ? "consensus reached over the switching graph"
                                    : (tr.completed ? "no consensus within the horizon" : tr.message);
@@ -238,9 +249,11 @@ std::unique_ptr<Experiment> parse(const ConfigTable& root) {
   if (s.duration / o.output_interval > 1e5) sw.fail("output_interval_s", "gives more than 1e5 samples");
   s.consensus_distance = sw.number_or("consensus_distance_m", 5.0, Range::positive());
   if (auto c = root.optional_table("certificate")) s.certificate = read_certificate_options(*c);
-  const ConfigTable th = root.table("thesis");
-  s.thesis_final = ch6::read_points(th, "final_m", s.net.agents());
-  s.thesis_time = th.number("consensus_time_s", Range::non_negative());
+  if (const auto th = root.optional_table("thesis")) {
+    s.has_thesis = true;
+    s.thesis_final = ch6::read_points(*th, "final_m", s.net.agents());
+    s.thesis_time = th->number("consensus_time_s", Range::non_negative());
+  }
   return std::make_unique<RangeSwitchingExperiment>(std::move(s));
 }
 

@@ -20,6 +20,7 @@ using namespace consensus;
 struct PairSetup {
   PairConfig pair;
   double ideal_sample_period = 1e-4;  // s
+  bool has_thesis = false;  // the [thesis] table is optional: without it, no thesis column
   double thesis_z0 = 0, thesis_zdot0 = 0, thesis_consensus_time = 0;  // Table 5.4, 10 ms row
 };
 
@@ -45,10 +46,12 @@ class PairExperiment : public Experiment {
   nlohmann::json inputs() const override {
     auto j = s_.pair.inputs();
     j["ideal"] = {{"sample_period_s", s_.ideal_sample_period}};
-    j["thesis"] = {{"table", "5.4, T_s = 10 ms"},
-                   {"z0_m", s_.thesis_z0},
-                   {"zdot0_mps", s_.thesis_zdot0},
-                   {"consensus_time_s", s_.thesis_consensus_time}};
+    if (s_.has_thesis) {
+      j["thesis"] = {{"table", "5.4, T_s = 10 ms"},
+                     {"z0_m", s_.thesis_z0},
+                     {"zdot0_mps", s_.thesis_zdot0},
+                     {"consensus_time_s", s_.thesis_consensus_time}};
+    }
     return j;
   }
 
@@ -98,25 +101,28 @@ class PairExperiment : public Experiment {
 
     const auto& id = outcomes[0];
     const auto& sm = outcomes[1];
+    // The thesis column, when the config has a [thesis] table: " | cell |", else " |".
+    const auto end = [&](const std::string& cell) { return s_.has_thesis ? " | " + cell + " |\n" : " |\n"; };
     std::ostringstream md;
     md << "| quantity | ideal (T_s = " << fixed(1e3 * ideal.sample_period, 1) << " ms) | sampled (T_s = "
-       << fixed(1e3 * sampled.sample_period, 1) << " ms) | thesis |\n|---|---|---|---|\n"
+       << fixed(1e3 * sampled.sample_period, 1) << " ms)"
+       << (s_.has_thesis ? " | thesis |\n|---|---|---|---|\n" : " |\n|---|---|---|\n")
        << "| e(0) (m), e'(0) (m/s) | " << fixed(e0.position) << ", " << fixed(e0.velocity) << " | "
-       << fixed(e0.position) << ", " << fixed(e0.velocity) << " | " << fixed(s_.thesis_z0) << ", "
-       << fixed(s_.thesis_zdot0) << " (Table 5.4, 10 ms) |\n"
+       << fixed(e0.position) << ", " << fixed(e0.velocity)
+       << end(fixed(s_.thesis_z0) + ", " + fixed(s_.thesis_zdot0) + " (Table 5.4, 10 ms)")
        << "| switch point (e m, e' m/s) | B = (" << fixed(switches[0].e, 3) << ", "
        << fixed(switches[0].e_rate, 3) << ") at " << fixed(switches[0].t) << " s | B' = ("
        << fixed(switches[1].e, 3) << ", " << fixed(switches[1].e_rate, 3) << ") at "
-       << fixed(switches[1].t) << " s | Fig. 5.3 (no numbers) |\n"
+       << fixed(switches[1].t) << " s" << end("Fig. 5.3 (no numbers)")
        << "| hand-off time, abs(e) <= " << fixed(s_.pair.loop.handoff_radius) << " m (s) | "
-       << fixed(id.handoff_time) << " | " << fixed(sm.handoff_time) << " | - |\n"
+       << fixed(id.handoff_time) << " | " << fixed(sm.handoff_time) << end("-")
        << "| consensus time (s) | " << fixed(id.consensus_time) << " | " << fixed(sm.consensus_time)
-       << " | " << fixed(s_.thesis_consensus_time) << " |\n"
+       << end(fixed(s_.thesis_consensus_time))
        << "| overshoot of e past 0 (m) | " << fixed(id.overshoot, 4) << " | " << fixed(sm.overshoot, 4)
-       << " | - |\n"
-       << "| distance covered (m) | " << fixed(id.distance) << " | " << fixed(sm.distance) << " | - |\n"
+       << end("-")
+       << "| distance covered (m) | " << fixed(id.distance) << " | " << fixed(sm.distance) << end("-")
        << "| worst-case capture time T_i of the link, closed form (s) | " << fixed(worst) << " | "
-       << fixed(worst) << " | - |\n";
+       << fixed(worst) << end("-");
 
     ExperimentResult result;
     result.tables = {{"trajectories.csv", traj}, {"switching_curve.csv", curve}, {"points.csv", points}};
@@ -159,10 +165,12 @@ std::unique_ptr<Experiment> parse(const ConfigTable& root) {
     s.ideal_sample_period = ideal->number_or("sample_period_s", 1e-4, Range{0.0, 1e-2, false, true});
   if (s.pair.loop.duration / s.ideal_sample_period > 1e7)
     root.table("loop").fail("duration_s", "gives more than 1e7 samples at ideal.sample_period_s");
-  const ConfigTable thesis = root.table("thesis");
-  s.thesis_z0 = thesis.number("z0_m", Range::any());
-  s.thesis_zdot0 = thesis.number("zdot0_mps", Range::any());
-  s.thesis_consensus_time = thesis.number("consensus_time_s", Range::non_negative());
+  if (const auto thesis = root.optional_table("thesis")) {
+    s.has_thesis = true;
+    s.thesis_z0 = thesis->number("z0_m", Range::any());
+    s.thesis_zdot0 = thesis->number("zdot0_mps", Range::any());
+    s.thesis_consensus_time = thesis->number("consensus_time_s", Range::non_negative());
+  }
   return std::make_unique<PairExperiment>(std::move(s));
 }
 

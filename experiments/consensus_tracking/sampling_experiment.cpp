@@ -24,6 +24,8 @@ struct SweepSetup {
   double reference_rate_hz = 200;
   double rms_grid_step = 1e-3;  // s
   // Table 5.4, thesis 5.6.5: T_s (ms), z_i(0) (m), zdot_i(0) (m/s), t_bar (s); RMS from the text.
+  // The [thesis] table is optional: without it these stay empty and no thesis column is written.
+  bool has_thesis = false;
   std::vector<double> thesis_period_ms, thesis_z0, thesis_zdot0, thesis_time;
   std::vector<double> thesis_rms_period_ms, thesis_rms;
 };
@@ -58,13 +60,15 @@ class SweepExperiment : public Experiment {
     j["sweep"] = {{"sample_rates_hz", s_.rates_hz},
                   {"reference_rate_hz", s_.reference_rate_hz},
                   {"rms_grid_step_s", s_.rms_grid_step}};
-    j["thesis"] = {{"table", "5.4"},
-                   {"sample_periods_ms", s_.thesis_period_ms},
-                   {"z0_m", s_.thesis_z0},
-                   {"zdot0_mps", s_.thesis_zdot0},
-                   {"consensus_time_s", s_.thesis_time},
-                   {"rms_sample_periods_ms", s_.thesis_rms_period_ms},
-                   {"rms_deviation_units", s_.thesis_rms}};
+    if (s_.has_thesis) {
+      j["thesis"] = {{"table", "5.4"},
+                     {"sample_periods_ms", s_.thesis_period_ms},
+                     {"z0_m", s_.thesis_z0},
+                     {"zdot0_mps", s_.thesis_zdot0},
+                     {"consensus_time_s", s_.thesis_time},
+                     {"rms_sample_periods_ms", s_.thesis_rms_period_ms},
+                     {"rms_deviation_units", s_.thesis_rms}};
+    }
     return j;
   }
 
@@ -92,11 +96,12 @@ class SweepExperiment : public Experiment {
       r.deviation = problems::rms_deviation(
           ref_traj, problems::difference_trajectory(r.result.record, 1), s_.rms_grid_step);
 
-    // t_mean as in Table 5.4: the mean consensus time over the thesis's sampling periods.
+    // t_mean as in Table 5.4: the mean consensus time over the thesis's sampling periods (over
+    // every period when the config has no [thesis] table).
     double sum = 0;
     int count = 0;
     for (const auto& r : runs)
-      if (r.thesis_row >= 0 && r.result.agents[1].reached_consensus()) {
+      if ((r.thesis_row >= 0 || !s_.has_thesis) && r.result.agents[1].reached_consensus()) {
         sum += r.result.agents[1].consensus_time;
         ++count;
       }
@@ -105,16 +110,21 @@ class SweepExperiment : public Experiment {
     for (double t : s_.thesis_time) thesis_mean += t;
     thesis_mean /= static_cast<double>(s_.thesis_time.size());
 
-    fitting::CsvTable sweep({"rate_hz", "sample_period_s", "z0_m", "zdot0_mps", "handoff_time_s",
-                             "consensus_time_s", "consensus_minus_mean_s", "rms_position_m",
-                             "rms_velocity_mps", "rms_combined", "overshoot_m", "max_separation_m",
-                             "tracked", "thesis_consensus_time_s", "thesis_rms"});
+    const bool th = s_.has_thesis;
+    std::vector<std::string> columns = {"rate_hz", "sample_period_s", "z0_m", "zdot0_mps", "handoff_time_s",
+                                        "consensus_time_s", "consensus_minus_mean_s", "rms_position_m",
+                                        "rms_velocity_mps", "rms_combined", "overshoot_m", "max_separation_m",
+                                        "tracked"};
+    if (th) columns.insert(columns.end(), {"thesis_consensus_time_s", "thesis_rms"});
+    fitting::CsvTable sweep(columns);
     fitting::CsvTable traj({"rate_hz", "sample_period_s", "t_s", "e_m", "e_rate_mps", "u_mps2"});
     std::ostringstream md;
-    md << "| T_s (ms) | z(0) (m) | z'(0) (m/s) | t_bar (s) | t_bar - t_mean (s) | thesis t_bar (s) "
-          "| thesis t_bar - t_mean (s) | hand-off (s) | RMS dev. e (m) | RMS dev. e' (m/s) | "
-          "RMS dev. combined | thesis RMS dev. | overshoot (m) | tracks |\n"
-       << "|---|---|---|---|---|---|---|---|---|---|---|---|---|---|\n";
+    md << "| T_s (ms) | z(0) (m) | z'(0) (m/s) | t_bar (s) | t_bar - t_mean (s) | "
+       << (th ? "thesis t_bar (s) | thesis t_bar - t_mean (s) | " : "")
+       << "hand-off (s) | RMS dev. e (m) | RMS dev. e' (m/s) | RMS dev. combined | "
+       << (th ? "thesis RMS dev. | " : "") << "overshoot (m) | tracks |\n"
+       << (th ? "|---|---|---|---|---|---|---|---|---|---|---|---|---|---|\n"
+              : "|---|---|---|---|---|---|---|---|---|---|---|\n");
     nlohmann::json rows = nlohmann::json::array();
     double first_failure_hz = NAN;
     bool rms_grows = true;
@@ -125,19 +135,21 @@ class SweepExperiment : public Experiment {
       const double z0 = rec.at(rec.e, 0, 1), zd0 = rec.at(rec.e_rate, 0, 1);
       const double thesis_t = r.thesis_row >= 0 ? s_.thesis_time[r.thesis_row] : NAN;
       const double thesis_rms = thesis_rms_of(s_, r.period);
-      sweep.add_row({r.rate_hz, r.period, z0, zd0, a.handoff_time, a.consensus_time,
-                     a.consensus_time - t_mean, r.deviation.position, r.deviation.velocity,
-                     r.deviation.combined, a.overshoot, a.max_separation, r.tracked ? 1.0 : 0.0,
-                     thesis_t, thesis_rms});
+      std::vector<double> row = {r.rate_hz, r.period, z0, zd0, a.handoff_time, a.consensus_time,
+                                 a.consensus_time - t_mean, r.deviation.position, r.deviation.velocity,
+                                 r.deviation.combined, a.overshoot, a.max_separation, r.tracked ? 1.0 : 0.0};
+      if (th) row.insert(row.end(), {thesis_t, thesis_rms});
+      sweep.add_row(row);
       for (std::size_t j = 0; j < rec.samples(); ++j)
         traj.add_row({r.rate_hz, r.period, rec.t[j], rec.at(rec.e, j, 1), rec.at(rec.e_rate, j, 1),
                       rec.at(rec.u, j, 1)});
       md << "| " << fixed(1e3 * r.period) << " | " << fixed(z0) << " | " << fixed(zd0) << " | "
-         << fixed(a.consensus_time) << " | " << fixed(a.consensus_time - t_mean) << " | "
-         << fixed(thesis_t) << " | " << fixed(thesis_t - thesis_mean) << " | " << fixed(a.handoff_time)
-         << " | " << fixed(r.deviation.position, 4) << " | " << fixed(r.deviation.velocity, 4) << " | "
-         << fixed(r.deviation.combined, 4) << " | " << fixed(thesis_rms) << " | "
-         << fixed(a.overshoot, 3) << " | " << (r.tracked ? "yes" : "no") << " |\n";
+         << fixed(a.consensus_time) << " | " << fixed(a.consensus_time - t_mean) << " | ";
+      if (th) md << fixed(thesis_t) << " | " << fixed(thesis_t - thesis_mean) << " | ";
+      md << fixed(a.handoff_time) << " | " << fixed(r.deviation.position, 4) << " | "
+         << fixed(r.deviation.velocity, 4) << " | " << fixed(r.deviation.combined, 4) << " | ";
+      if (th) md << fixed(thesis_rms) << " | ";
+      md << fixed(a.overshoot, 3) << " | " << (r.tracked ? "yes" : "no") << " |\n";
       if (!r.tracked && std::isnan(first_failure_hz)) first_failure_hz = r.rate_hz;
       if (r.tracked && &r != reference) {
         rms_grows = rms_grows && r.deviation.combined > previous_rms;
@@ -154,25 +166,33 @@ class SweepExperiment : public Experiment {
                       {"max_separation_m", a.max_separation},
                       {"tracked", r.tracked}});
     }
-    md << "| mean (t_mean) | | | " << fixed(t_mean) << " | | " << fixed(thesis_mean) << " | | | | | | | | |\n";
+    if (th) md << "| mean (t_mean) | | | " << fixed(t_mean) << " | | " << fixed(thesis_mean) << " | | | | | | | | |\n";
+    else md << "| mean (t_mean) | | | " << fixed(t_mean) << " | | | | | | | |\n";
 
     ExperimentResult result;
     result.tables = {{"sweep.csv", sweep}, {"trajectories.csv", traj}};
     const nlohmann::json plot = {{"reference_rate_hz", s_.reference_rate_hz}};  // for the plot step
     result.texts = {{"sweep.md", md.str()}, {"plot_parameters.json", plot.dump(2) + "\n"}};
-    // The thesis's seven rates must all track; beyond them a failure is the expected finding.
-    bool thesis_rates_track = true;
-    for (const auto& r : runs)
-      if (r.thesis_row >= 0) thesis_rates_track = thesis_rates_track && r.tracked;
     result.outputs = {{"runs", rows},
                       {"t_mean_s", number_or_null(t_mean)},
-                      {"thesis_t_mean_s", thesis_mean},
                       {"first_failing_rate_hz", number_or_null(first_failure_hz)},
-                      {"rms_grows_with_sample_period", rms_grows},
-                      {"thesis_rates_track", thesis_rates_track}};
-    result.success = thesis_rates_track;
-    result.status = thesis_rates_track ? "every thesis sampling period tracks"
-                                       : "a thesis sampling period failed to track";
+                      {"rms_grows_with_sample_period", rms_grows}};
+    if (th) {
+      // The thesis's seven rates must all track; beyond them a failure is the expected finding.
+      bool thesis_rates_track = true;
+      for (const auto& r : runs)
+        if (r.thesis_row >= 0) thesis_rates_track = thesis_rates_track && r.tracked;
+      result.outputs["thesis_t_mean_s"] = thesis_mean;
+      result.outputs["thesis_rates_track"] = thesis_rates_track;
+      result.success = thesis_rates_track;
+      result.status = thesis_rates_track ? "every thesis sampling period tracks"
+                                         : "a thesis sampling period failed to track";
+    } else {
+      // Without the thesis's rates, the reference rate (the finest) must track.
+      result.success = reference->tracked;
+      result.status = reference->tracked ? "the reference sampling period tracks"
+                                         : "the reference sampling period failed to track";
+    }
     return result;
   }
 
@@ -198,15 +218,17 @@ std::unique_ptr<Experiment> parse(const ConfigTable& root) {
   for (double rate : s.rates_hz)
     if (s.pair.loop.duration * rate > 1e7)
       sweep.fail("sample_rates_hz", "gives more than 1e7 samples within loop.duration_s");
-  const ConfigTable thesis = root.table("thesis");
-  s.thesis_period_ms = thesis.numbers("sample_periods_ms", Range::positive(), 1);
-  const std::size_t n = s.thesis_period_ms.size();
-  s.thesis_z0 = thesis.numbers("z0_m", Range::any(), n, n);
-  s.thesis_zdot0 = thesis.numbers("zdot0_mps", Range::any(), n, n);
-  s.thesis_time = thesis.numbers("consensus_time_s", Range::non_negative(), n, n);
-  s.thesis_rms_period_ms = thesis.numbers("rms_sample_periods_ms", Range::positive());
-  const std::size_t m = s.thesis_rms_period_ms.size();
-  s.thesis_rms = thesis.numbers("rms_deviation_units", Range::non_negative(), m, m);
+  if (const auto thesis = root.optional_table("thesis")) {
+    s.has_thesis = true;
+    s.thesis_period_ms = thesis->numbers("sample_periods_ms", Range::positive(), 1);
+    const std::size_t n = s.thesis_period_ms.size();
+    s.thesis_z0 = thesis->numbers("z0_m", Range::any(), n, n);
+    s.thesis_zdot0 = thesis->numbers("zdot0_mps", Range::any(), n, n);
+    s.thesis_time = thesis->numbers("consensus_time_s", Range::non_negative(), n, n);
+    s.thesis_rms_period_ms = thesis->numbers("rms_sample_periods_ms", Range::positive());
+    const std::size_t m = s.thesis_rms_period_ms.size();
+    s.thesis_rms = thesis->numbers("rms_deviation_units", Range::non_negative(), m, m);
+  }
   return std::make_unique<SweepExperiment>(std::move(s));
 }
 

@@ -42,7 +42,8 @@ def main():
     periods = [1e3 * p for p in sweep["sample_period_s"]]
     fig, (a1, a2) = plt.subplots(2, 1, figsize=(7, 6), sharex=True)
     a1.plot(periods, sweep["consensus_time_s"], "C0o-", label="this run")
-    a1.plot(periods, sweep["thesis_consensus_time_s"], "ks", label="thesis (Table 5.4)")
+    if "thesis_consensus_time_s" in sweep:  # only when the config has a [thesis] table
+        a1.plot(periods, sweep["thesis_consensus_time_s"], "ks", label="thesis (Table 5.4)")
     for p, ok in zip(periods, sweep["tracked"]):
         if not ok:
             a1.axvline(p, color="r", alpha=0.3)

@@ -16,7 +16,8 @@ def main():
                            (axes[1], "eta_r", "reception efficiency (6.6, errata 10), (6.8)")):
         ax.bar([x - 0.2 for x in k], [100 * v for v in t[key]], 0.4, yerr=[200 * v for v in t[key + "_sd"]],
                capsize=3, color="C0", label="mast")
-        ax.bar([x + 0.2 for x in k], [100 * v for v in t["thesis_" + key]], 0.4, color="0.6", label="thesis")
+        if "thesis_" + key in t:  # only when the config gives the thesis's numbers
+            ax.bar([x + 0.2 for x in k], [100 * v for v in t["thesis_" + key]], 0.4, color="0.6", label="thesis")
         ax.set_xticks(k)
         ax.set_xticklabels(labels, fontsize=8)
         ax.set_ylim(90, 100.5)

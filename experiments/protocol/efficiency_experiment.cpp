@@ -32,6 +32,10 @@ struct EfficiencyConfig {
   protocol::ClockSpread clocks;
   dp::TdmaProtocolOptions tdma;
   std::vector<Scenario> scenarios;
+  // The thesis's comparison numbers are optional: the [thesis] table (over all 18 runs) and the
+  // scenarios' thesis_* keys. Without them the outputs and the report have no thesis fields.
+  bool has_thesis = false;            // a [thesis] table
+  bool has_scenario_thesis = false;   // some [[scenario]] gives thesis_eta_t or thesis_eta_r
   double thesis_eta_t = NAN, thesis_eta_r = NAN;  // over all 18 runs
 };
 
@@ -40,23 +44,34 @@ class EfficiencyExperiment : public Experiment {
   explicit EfficiencyExperiment(EfficiencyConfig c) : c_(std::move(c)) { c_.tdma.record_timeline = false; }
   nlohmann::json inputs() const override {
     nlohmann::json sc = nlohmann::json::array();
-    for (const auto& s : c_.scenarios)
-      sc.push_back({{"name", s.name}, {"agents", s.agents}, {"runs", s.runs}, {"duration_s", s.duration},
-                    {"area_m", {s.width, s.height}}, {"channel", protocol::channel_inputs(s.channel)},
-                    {"thesis_eta_t", number_or_null(s.thesis_eta_t)}, {"thesis_eta_r", number_or_null(s.thesis_eta_r)},
-                    {"thesis_runs", s.thesis_runs}});
-    return {{"first_seed", c_.seed}, {"clocks", c_.clocks.inputs()}, {"tdma", protocol::tdma_inputs(c_.tdma)},
-            {"scenarios", sc}, {"thesis", {{"eta_t_all_runs", c_.thesis_eta_t}, {"eta_r_all_runs", c_.thesis_eta_r}}}};
+    for (const auto& s : c_.scenarios) {
+      nlohmann::json j = {{"name", s.name}, {"agents", s.agents}, {"runs", s.runs}, {"duration_s", s.duration},
+                          {"area_m", {s.width, s.height}}, {"channel", protocol::channel_inputs(s.channel)}};
+      if (c_.has_scenario_thesis) {
+        j["thesis_eta_t"] = number_or_null(s.thesis_eta_t);
+        j["thesis_eta_r"] = number_or_null(s.thesis_eta_r);
+        j["thesis_runs"] = s.thesis_runs;
+      }
+      sc.push_back(j);
+    }
+    nlohmann::json j = {{"first_seed", c_.seed}, {"clocks", c_.clocks.inputs()},
+                        {"tdma", protocol::tdma_inputs(c_.tdma)}, {"scenarios", sc}};
+    if (c_.has_thesis) j["thesis"] = {{"eta_t_all_runs", c_.thesis_eta_t}, {"eta_r_all_runs", c_.thesis_eta_r}};
+    return j;
   }
 
   ExperimentResult run() const override {
-    fitting::CsvTable table({"scenario", "agents", "runs", "eta_t", "eta_t_sd", "eta_r", "eta_r_sd", "thesis_eta_t",
-                             "thesis_eta_r", "channel_loss", "collided", "worst_outage_s", "outage_bound_s",
-                             "mean_latency_s", "frame_s"});
+    const bool th = c_.has_scenario_thesis;
+    std::vector<std::string> columns = {"scenario", "agents", "runs", "eta_t", "eta_t_sd", "eta_r", "eta_r_sd"};
+    if (th) columns.insert(columns.end(), {"thesis_eta_t", "thesis_eta_r"});
+    columns.insert(columns.end(), {"channel_loss", "collided", "worst_outage_s", "outage_bound_s", "mean_latency_s",
+                                   "frame_s"});
+    fitting::CsvTable table(columns);
     fitting::CsvTable per_run({"scenario", "run", "eta_t", "eta_r"});
     std::ostringstream md;
-    md << "| scenario | nodes | runs | eta_t (mast) | eta_r (mast) | eta_t (thesis) | eta_r (thesis) | channel loss | "
-          "collided | worst outage (s) | bound (s) |\n|---|---|---|---|---|---|---|---|---|---|---|\n";
+    md << "| scenario | nodes | runs | eta_t (mast) | eta_r (mast) | " << (th ? "eta_t (thesis) | eta_r (thesis) | " : "")
+       << "channel loss | collided | worst outage (s) | bound (s) |\n"
+       << (th ? "|---|---|---|---|---|---|---|---|---|---|---|\n" : "|---|---|---|---|---|---|---|---|---|\n");
     nlohmann::json rows = nlohmann::json::array();
     std::vector<dp::TrafficLog> everything;
     bool bounded = true;
@@ -91,31 +106,43 @@ class EfficiencyExperiment : public Experiment {
       bounded = bounded && worst <= bound;
       collided_total += collided;
       const double mean_latency = deliveries ? latency / static_cast<double>(deliveries) : NAN;
-      table.add_row({static_cast<double>(k), static_cast<double>(s.agents), static_cast<double>(s.runs), e.eta_t, e.eta_t_sd,
-                     e.eta_r, e.eta_r_sd, s.thesis_eta_t, s.thesis_eta_r, s.channel.loss.mean_loss(),
-                     static_cast<double>(collided), worst, bound, mean_latency, frame});
+      std::vector<double> row = {static_cast<double>(k), static_cast<double>(s.agents), static_cast<double>(s.runs),
+                                 e.eta_t, e.eta_t_sd, e.eta_r, e.eta_r_sd};
+      if (th) row.insert(row.end(), {s.thesis_eta_t, s.thesis_eta_r});
+      row.insert(row.end(), {s.channel.loss.mean_loss(), static_cast<double>(collided), worst, bound, mean_latency, frame});
+      table.add_row(row);
       md << "| " << s.name << " | " << s.agents << " | " << s.runs << " | " << fixed(100 * e.eta_t, 2) << " +- "
          << fixed(100 * e.eta_t_sd, 2) << " % | " << fixed(100 * e.eta_r, 2) << " +- " << fixed(100 * e.eta_r_sd, 2)
-         << " % | " << fixed(100 * s.thesis_eta_t, 2) << " % | " << fixed(100 * s.thesis_eta_r, 2) << " % | "
-         << fixed(100 * s.channel.loss.mean_loss(), 2) << " % | " << collided << " | " << fixed(worst, 3) << " | "
+         << " % | ";
+      if (th) md << fixed(100 * s.thesis_eta_t, 2) << " % | " << fixed(100 * s.thesis_eta_r, 2) << " % | ";
+      md << fixed(100 * s.channel.loss.mean_loss(), 2) << " % | " << collided << " | " << fixed(worst, 3) << " | "
          << fixed(bound, 3) << " |\n";
-      rows.push_back({{"name", s.name}, {"agents", s.agents}, {"runs", s.runs}, {"eta_t", e.eta_t},
-                      {"eta_t_sd", e.eta_t_sd}, {"eta_r", e.eta_r}, {"eta_r_sd", e.eta_r_sd},
-                      {"thesis_eta_t", number_or_null(s.thesis_eta_t)}, {"thesis_eta_r", number_or_null(s.thesis_eta_r)},
-                      {"channel_loss", s.channel.loss.mean_loss()}, {"collided_receptions", collided},
-                      {"worst_outage_s", worst}, {"outage_bound_s", bound}, {"mean_latency_s", number_or_null(mean_latency)}});
+      nlohmann::json out_row = {{"name", s.name}, {"agents", s.agents}, {"runs", s.runs}, {"eta_t", e.eta_t},
+                                {"eta_t_sd", e.eta_t_sd}, {"eta_r", e.eta_r}, {"eta_r_sd", e.eta_r_sd},
+                                {"channel_loss", s.channel.loss.mean_loss()}, {"collided_receptions", collided},
+                                {"worst_outage_s", worst}, {"outage_bound_s", bound},
+                                {"mean_latency_s", number_or_null(mean_latency)}};
+      if (th) {
+        out_row["thesis_eta_t"] = number_or_null(s.thesis_eta_t);
+        out_row["thesis_eta_r"] = number_or_null(s.thesis_eta_r);
+      }
+      rows.push_back(out_row);
     }
     const auto all = dp::summarise_efficiency(everything);
     md << "\nAll " << all.runs << " runs: eta_t " << fixed(100 * all.eta_t, 2) << " %, eta_r " << fixed(100 * all.eta_r, 2)
-       << " % (thesis, 18 runs: " << fixed(100 * c_.thesis_eta_t, 2) << " % and " << fixed(100 * c_.thesis_eta_r, 2) << " %).\n";
+       << " %";
+    if (c_.has_thesis)
+      md << " (thesis, 18 runs: " << fixed(100 * c_.thesis_eta_t, 2) << " % and " << fixed(100 * c_.thesis_eta_r, 2) << " %)";
+    md << ".\n";
     ExperimentResult result;
     result.tables = {{"efficiency.csv", table}, {"efficiency_runs.csv", per_run}};
     result.texts = {{"efficiency.md", md.str()}};
     result.outputs = {{"scenarios", rows},
                       {"all_runs", {{"runs", all.runs}, {"eta_t", all.eta_t}, {"eta_r", all.eta_r}}},
-                      {"thesis_all_runs", {{"runs", 18}, {"eta_t", c_.thesis_eta_t}, {"eta_r", c_.thesis_eta_r}}},
                       {"collided_receptions", collided_total},
                       {"outages_within_bound", bounded}};
+    if (c_.has_thesis)
+      result.outputs["thesis_all_runs"] = {{"runs", 18}, {"eta_t", c_.thesis_eta_t}, {"eta_r", c_.thesis_eta_r}};
     result.success = collided_total == 0 && bounded;
     result.status = result.success ? "no collision; every outage within one frame per packet lost in a row"
                                    : "packets collided or an outage exceeded its bound";
@@ -133,9 +160,11 @@ std::unique_ptr<Experiment> parse(const ConfigTable& root) {
   c.clocks = protocol::read_clocks(root);
   c.tdma = protocol::read_tdma(root);
   const dp::ChannelOptions channel = protocol::read_channel(root);
-  const ConfigTable th = root.table("thesis");
-  c.thesis_eta_t = th.number("eta_t_all_runs", Range::between(0, 1));
-  c.thesis_eta_r = th.number("eta_r_all_runs", Range::between(0, 1));
+  if (const auto th = root.optional_table("thesis")) {
+    c.has_thesis = true;
+    c.thesis_eta_t = th->number("eta_t_all_runs", Range::between(0, 1));
+    c.thesis_eta_r = th->number("eta_r_all_runs", Range::between(0, 1));
+  }
   for (const auto& t : root.tables("scenario")) {
     Scenario s;
     s.name = t.string("name");
@@ -150,6 +179,7 @@ std::unique_ptr<Experiment> parse(const ConfigTable& root) {
     s.thesis_eta_t = t.number_or("thesis_eta_t", NAN, Range::any());
     s.thesis_eta_r = t.number_or("thesis_eta_r", NAN, Range::any());
     s.thesis_runs = static_cast<int>(t.integer_or("thesis_runs", 0, Range::between(0, 1000)));
+    c.has_scenario_thesis = c.has_scenario_thesis || t.has("thesis_eta_t") || t.has("thesis_eta_r");
     c.scenarios.push_back(std::move(s));
   }
   if (c.scenarios.empty()) root.fail("scenario", "needs at least one [[scenario]]");

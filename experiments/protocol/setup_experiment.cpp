@@ -22,6 +22,7 @@ struct SetupConfig {
   protocol::ClockSpread clocks;
   dp::TdmaProtocolOptions tdma;
   dp::ChannelOptions channel;
+  bool has_thesis = false;  // the [thesis] table (Table 6.1) is optional: without it, no thesis column
   std::vector<double> thesis_sync;
   double thesis_slot_start = 0;
 };
@@ -30,11 +31,13 @@ class SetupExperiment : public Experiment {
  public:
   explicit SetupExperiment(SetupConfig c) : c_(std::move(c)) {}
   nlohmann::json inputs() const override {
-    return {{"setup", {{"agents", c_.agents}, {"runs", c_.runs}, {"frames", c_.frames}, {"first_seed", c_.seed}}},
-            {"clocks", c_.clocks.inputs()},
-            {"tdma", protocol::tdma_inputs(c_.tdma)},
-            {"channel", protocol::channel_inputs(c_.channel)},
-            {"thesis", {{"table", "6.1"}, {"sync_times_s", c_.thesis_sync}, {"slot_start_s", c_.thesis_slot_start}}}};
+    nlohmann::json j = {{"setup", {{"agents", c_.agents}, {"runs", c_.runs}, {"frames", c_.frames}, {"first_seed", c_.seed}}},
+                        {"clocks", c_.clocks.inputs()},
+                        {"tdma", protocol::tdma_inputs(c_.tdma)},
+                        {"channel", protocol::channel_inputs(c_.channel)}};
+    if (c_.has_thesis)
+      j["thesis"] = {{"table", "6.1"}, {"sync_times_s", c_.thesis_sync}, {"slot_start_s", c_.thesis_slot_start}};
+    return j;
   }
 
   ExperimentResult run() const override {
@@ -57,23 +60,34 @@ class SetupExperiment : public Experiment {
       all_sending.push_back(last);
       errors.push_back(p.max_sync_error());
     }
-    fitting::CsvTable table({"packet", "is_slot_start", "thesis_s", "mast_run0_s", "mast_mean_s", "mast_sd_s"});
+    const bool th = c_.has_thesis;
+    std::vector<std::string> columns = {"packet", "is_slot_start", "mast_run0_s", "mast_mean_s", "mast_sd_s"};
+    if (th) columns.insert(columns.begin() + 2, "thesis_s");
+    fitting::CsvTable table(columns);
+    // A row of the table, with the thesis's value in the third column when there is a [thesis].
+    const auto add = [&](std::vector<double> row, double thesis) {
+      if (th) row.insert(row.begin() + 2, thesis);
+      table.add_row(row);
+    };
     std::ostringstream md;
-    md << "| packet | thesis (s) | mast, run 0 (s) | mast, mean +- sd over " << c_.runs << " runs (s) |\n|---|---|---|---|\n";
+    md << "| packet | " << (th ? "thesis (s) | " : "") << "mast, run 0 (s) | mast, mean +- sd over " << c_.runs
+       << " runs (s) |\n" << (th ? "|---|---|---|---|\n" : "|---|---|---|\n");
     for (std::size_t k = 0; k < sync_by_packet.size(); ++k) {
       const auto s = protocol::mean_sd(sync_by_packet[k]);
       const double thesis = k < c_.thesis_sync.size() ? c_.thesis_sync[k] : NAN;
-      table.add_row({static_cast<double>(k + 1), 0, thesis, first_run[k], s.mean, s.sd});
-      md << "| sync " << k + 1 << " | " << fixed(thesis, 6) << " | " << fixed(first_run[k], 6) << " | "
-         << fixed(s.mean, 4) << " +- " << fixed(s.sd, 4) << " |\n";
+      add({static_cast<double>(k + 1), 0, first_run[k], s.mean, s.sd}, thesis);
+      md << "| sync " << k + 1 << " | ";
+      if (th) md << fixed(thesis, 6) << " | ";
+      md << fixed(first_run[k], 6) << " | " << fixed(s.mean, 4) << " +- " << fixed(s.sd, 4) << " |\n";
     }
     const auto st = protocol::mean_sd(setup), all = protocol::mean_sd(all_sending), err = protocol::mean_sd(errors);
-    table.add_row({1, 1, c_.thesis_slot_start, setup.front(), st.mean, st.sd});
-    md << "| slot start | " << fixed(c_.thesis_slot_start, 6) << " | " << fixed(setup.front(), 6) << " | "
-       << fixed(st.mean, 4) << " +- " << fixed(st.sd, 4) << " |\n\n"
+    add({1, 1, setup.front(), st.mean, st.sd}, c_.thesis_slot_start);
+    md << "| slot start | ";
+    if (th) md << fixed(c_.thesis_slot_start, 6) << " | ";
+    md << fixed(setup.front(), 6) << " | " << fixed(st.mean, 4) << " +- " << fixed(st.sd, 4) << " |\n\n"
        << "Every node sending by " << fixed(all.mean, 3) << " +- " << fixed(all.sd, 3) << " s (max "
        << fixed(all.max, 3) << " s); largest synchronisation error in the first " << c_.frames
-       << " frames " << fixed(err.max * 1e3, 3) << " ms (thesis: below 2 ms).\n";
+       << " frames " << fixed(err.max * 1e3, 3) << " ms (" << (th ? "thesis: " : "required: ") << "below 2 ms).\n";
     fitting::CsvTable runs({"run", "setup_s", "all_sending_s", "max_sync_error_s"});
     for (int r = 0; r < c_.runs; ++r)
       runs.add_row({static_cast<double>(r), setup[static_cast<std::size_t>(r)], all_sending[static_cast<std::size_t>(r)], errors[static_cast<std::size_t>(r)]});
@@ -81,10 +95,12 @@ class SetupExperiment : public Experiment {
     result.tables = {{"setup_packets.csv", table}, {"setup_runs.csv", runs}};
     result.texts = {{"setup.md", md.str()}};
     result.outputs = {{"setup_time_s", {{"mean", st.mean}, {"sd", st.sd}, {"min", st.min}, {"max", st.max}}},
-                      {"thesis_setup_time_s", c_.thesis_slot_start},
                       {"all_nodes_sending_s", {{"mean", all.mean}, {"sd", all.sd}, {"max", all.max}}},
-                      {"max_sync_error_s", err.max},
-                      {"thesis_max_sync_error_s", 2e-3}};
+                      {"max_sync_error_s", err.max}};
+    if (th) {
+      result.outputs["thesis_setup_time_s"] = c_.thesis_slot_start;
+      result.outputs["thesis_max_sync_error_s"] = 2e-3;
+    }
     result.success = std::isfinite(all.max) && err.max < 2e-3;
     result.status = result.success ? "every node synchronised and sending; synchronisation error below 2 ms"
                                    : "a node never sent, or a synchronisation error reached 2 ms";
@@ -105,9 +121,11 @@ std::unique_ptr<Experiment> parse(const ConfigTable& root) {
   c.clocks = protocol::read_clocks(root);
   c.tdma = protocol::read_tdma(root);
   c.channel = protocol::read_channel(root);
-  const ConfigTable th = root.table("thesis");
-  c.thesis_sync = th.numbers("sync_times_s", Range::non_negative(), 1, 1000);
-  c.thesis_slot_start = th.number("slot_start_s", Range::non_negative());
+  if (const auto th = root.optional_table("thesis")) {
+    c.has_thesis = true;
+    c.thesis_sync = th->numbers("sync_times_s", Range::non_negative(), 1, 1000);
+    c.thesis_slot_start = th->number("slot_start_s", Range::non_negative());
+  }
   return std::make_unique<SetupExperiment>(std::move(c));
 }
 
