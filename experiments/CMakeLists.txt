@@ -17,6 +17,9 @@ add_dependencies(mast_experiments mast_revision)
 target_link_libraries(mast_experiments PUBLIC mast_fitting mast_problems nlohmann_json::nlohmann_json
   PRIVATE tomlplusplus::tomlplusplus ${CMAKE_DL_LIBS})
 target_compile_definitions(mast_experiments PRIVATE MAST_LIB_TO_EXPERIMENTS="${MAST_LIB_TO_EXPERIMENTS}")
+# The build type recorded in provenance (on the one file that reads it, so others do not rebuild).
+set_source_files_properties(${CMAKE_CURRENT_SOURCE_DIR}/results/provenance.cpp PROPERTIES
+  COMPILE_DEFINITIONS "MAST_BUILD_TYPE=\"$<CONFIG>\"")
 
 if(MAST_BUILD_PROGRAM)
   file(GLOB MAST_CLI_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/cli/*.cpp)

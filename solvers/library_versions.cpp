@@ -5,6 +5,8 @@
 #include <IpoptConfig.h>
 #include <nlopt.h>
 
+#include "csdp_version.hpp"  // generated: MAST_CSDP_VERSION
+
 namespace mast::solvers {
 
 std::vector<std::pair<std::string, std::string>> library_versions() {
@@ -14,6 +16,7 @@ std::vector<std::pair<std::string, std::string>> library_versions() {
     return std::to_string(a) + "." + std::to_string(b) + "." + std::to_string(c);
   };
   return {{"cgal", CGAL_VERSION_STR},
+          {"csdp", MAST_CSDP_VERSION},
           {"eigen", dotted(EIGEN_WORLD_VERSION, EIGEN_MAJOR_VERSION, EIGEN_MINOR_VERSION)},
           {"ipopt", IPOPT_VERSION},
           {"nlopt", dotted(major, minor, bugfix)}};

@@ -6,6 +6,7 @@
 #include <stdexcept>
 
 #include "mast/experiments/config/config_error.hpp"
+#include "mast/experiments/results/provenance.hpp"
 #include "mast/fitting/data/flight_log.hpp"
 #include "mast/fitting/k_theta/fit_k_theta.hpp"
 
@@ -84,7 +85,14 @@ int run_fit_command(const FitArgs& args) {
                 << j["status"].get<std::string>() << "\n";
     }
   }
-  if (args.json) std::cout << out.dump(2) << "\n";
+  if (args.json) {
+    // No config: config_sha256 and seed are null; the flight log is the data file.
+    out["provenance"] = provenance("", 0, nlohmann::json::array({data_file_record(args.log)}));
+    out["provenance"]["config_sha256"] = nullptr;
+    out["provenance"]["seed"] = nullptr;
+    out["schema_version"] = schema_version;
+    std::cout << out.dump(2) << "\n";
+  }
   return ok ? 0 : 1;
 }
 

@@ -3,6 +3,8 @@
 #include <iomanip>
 #include <iostream>
 
+#include "mast/experiments/results/output_directory.hpp"
+#include "mast/experiments/results/provenance.hpp"
 #include "mast/experiments/traffic_fit/traffic_fit_kinds.hpp"
 
 namespace mast::experiments {
@@ -20,11 +22,18 @@ CLI::App* add_fit_traffic_command(CLI::App& fit, FitTrafficArgs& args) {
 
 int run_fit_traffic_command(const FitTrafficArgs& args) {
   nlohmann::json inputs;
+  DataFileLog data_files;  // the trajectory file the config (or --data) names
   const ExperimentResult r = run_traffic_fit(args.config, args.data, args.format, &inputs);
   const auto& o = r.outputs;
   if (args.json) {
     nlohmann::json out = o;
     out["inputs"] = inputs;
+    const std::string config_text = read_file(args.config).value_or("");
+    const std::uint64_t seed = inputs.contains("fit") && inputs["fit"].contains("seed")
+                                   ? inputs["fit"]["seed"].get<std::uint64_t>()
+                                   : 0;
+    out["provenance"] = provenance(config_text, seed, data_files.files());
+    out["schema_version"] = schema_version;
     std::cout << out.dump(2) << "\n";
     return r.success ? 0 : 1;
   }

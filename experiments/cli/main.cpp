@@ -24,6 +24,7 @@
 namespace ex = mast::experiments;
 
 int main(int argc, char** argv) {
+  ex::set_command_line(argc, argv);  // for the provenance of every result this process writes
   CLI::App app{"mast: min-max time pursuit, consensus, quadrotor tuning and lane-less traffic, "
                "posed as optimisation problems"};
   app.require_subcommand(0, 1);

@@ -6,6 +6,7 @@
 #include <pybind11/stl/filesystem.h>
 
 #include "mast/experiments/config/config_error.hpp"
+#include "mast/experiments/results/provenance.hpp"
 #include "mast/experiments/runner/list_configs.hpp"
 #include "mast/experiments/runner/run_config.hpp"
 #include "mast/solvers/nlp/solver.hpp"
@@ -43,7 +44,20 @@ py::dict run_text(const std::string& text, const std::string& source) {
   return out;
 }
 
+// Provenance's command line of a run from Python: "python" and sys.argv (the script and its
+// arguments), or "library call" where there is no sys.argv (an embedded interpreter).
+void record_python_command_line() {
+  const py::module_ sys = py::module_::import("sys");
+  if (!py::hasattr(sys, "argv")) return ex::set_command_line("library call");
+  std::vector<std::string> args{"python"};
+  for (const auto& a : sys.attr("argv")) args.push_back(py::str(a));
+  std::vector<const char*> argv;
+  for (const auto& a : args) argv.push_back(a.c_str());
+  ex::set_command_line(static_cast<int>(argv.size()), argv.data());
+}
+
 py::object run_file(const fs::path& config, const fs::path& out_dir, bool plot) {
+  record_python_command_line();
   ex::LoadedConfig loaded = ex::load_config(config);
   ex::RunOptions options;
   options.out = out_dir;

@@ -75,6 +75,7 @@ LoadedConfig load_config_text(const std::string& text, const fs::path& file) {
   LoadedConfig loaded;
   loaded.file = file;
   loaded.text = text;
+  DataFileLog data_files;  // the data files the kind reads while parsing
   ConfigTable root = ConfigTable::parse(loaded.text, file.string());  // hash and copy match what ran
   const ConfigTable head = root.table("experiment");
   loaded.kind = &kind_named(head.choice("kind", kind_names()));
@@ -82,6 +83,7 @@ LoadedConfig load_config_text(const std::string& text, const fs::path& file) {
   loaded.seed = static_cast<std::uint64_t>(head.integer_or("seed", 0, Range::non_negative()));
   loaded.experiment = loaded.kind->parse(root);
   root.finish();
+  loaded.data_files = data_files.files();
   return loaded;
 }
 
@@ -89,10 +91,11 @@ RunOutcome run_config(LoadedConfig& config, const RunOptions& options) {
   using clock = std::chrono::steady_clock;
   const fs::path out = options.out.empty() ? fs::path("results") / config.file.stem() : options.out;
   nlohmann::json summary;
+  summary["schema_version"] = schema_version;
   summary["experiment"] = {{"kind", config.kind->name},
                            {"description", config.description},
                            {"config_file", config.file.string()}};
-  summary["provenance"] = provenance(config.text, config.seed);
+  summary["provenance"] = provenance(config.text, config.seed, config.data_files);
   summary["inputs"] = config.experiment->inputs();
 
   StagedOutput staged(out);

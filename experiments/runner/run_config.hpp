@@ -17,6 +17,7 @@ struct LoadedConfig {
   std::string description;
   std::uint64_t seed = 0;
   std::unique_ptr<Experiment> experiment;
+  nlohmann::json data_files = nlohmann::json::array();  // data_file_record of each data file read
 };
 
 /// Parses and validates everything (unknown keys included); throws InputError. `overrides`

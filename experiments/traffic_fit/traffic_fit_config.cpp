@@ -5,6 +5,7 @@
 #include <limits>
 
 #include "mast/experiments/config/config_error.hpp"
+#include "mast/experiments/results/provenance.hpp"
 #include "mast/fitting/traffic_data/fcdata_reader.hpp"
 #include "mast/fitting/traffic_data/songdo_reader.hpp"
 #include "mast/solvers/nlp/solver.hpp"
@@ -97,6 +98,7 @@ TrafficFitConfig read_traffic_fit_config(const ConfigTable& root, const std::str
     throw InputError(e.what());
   }
   c.source = path.string();
+  record_data_file(path);  // its hash goes into provenance
 
   const auto cases = root.optional_table("cases");
   fitting::CaseOptions base;

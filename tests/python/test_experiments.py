@@ -29,6 +29,11 @@ def test_run_writes_what_the_cli_writes(mast_cli, source_dir, tmp_path):
     assert summary["out"] == str(tmp_path / "py")
     for table in cli["files"]["tables"]:
         assert (tmp_path / "py" / table).read_text() == (tmp_path / "cli" / table).read_text(), table
+    # The same provenance fields; the command line is the Python process's own.
+    assert summary["schema_version"] == cli["schema_version"] == 1
+    assert summary["provenance"].keys() == cli["provenance"].keys()
+    assert summary["provenance"]["command_line"].startswith("python ")
+    assert "run " + str(config) in cli["provenance"]["command_line"]
 
 
 def test_a_config_as_a_dict_runs_like_the_file(source_dir):
