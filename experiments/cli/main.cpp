@@ -43,6 +43,9 @@ int main(int argc, char** argv) {
   run->add_option("config", config_path, "Experiment config (TOML)")->required();
   run->add_option("--out", out_dir, "Output folder (default: results/<config name>)");
   run->add_flag("--no-plot", no_plot, "Skip the plotting step");
+  std::string figure_formats = "png";
+  const char* formats_help = "Figure formats: png (default; always drawn), and pdf and/or svg beside it, e.g. png,pdf,svg";
+  run->add_option("--figure-formats", figure_formats, formats_help);
   std::vector<std::string> overrides;
   run->add_option("--set", overrides,
                   "Override a config key, KEY=VALUE (repeatable; dotted keys, [i] for array elements, "
@@ -79,6 +82,8 @@ int main(int argc, char** argv) {
       ->check(CLI::Range(1, 1024));
   suite->add_option("--only", suite_options.only, "Run only configs whose path contains one of these");
   suite->add_flag("--no-plot", suite_no_plot, "Skip the plotting steps");
+  std::string suite_figure_formats = "png";
+  suite->add_option("--figure-formats", suite_figure_formats, formats_help);
 
   try {
     app.parse(argc, argv);
@@ -102,6 +107,7 @@ int main(int argc, char** argv) {
       return ex::exit_ok;
     }
     if (*run) {
+      const std::string formats = ex::check_figure_formats(figure_formats);  // bad input before any work
       std::vector<std::pair<std::string, nlohmann::json>> values;
       for (const auto& o : overrides) values.push_back(ex::parse_key_value(o));
       ex::LoadedConfig loaded = ex::load_config(config_path, values);
@@ -109,6 +115,7 @@ int main(int argc, char** argv) {
       options.out = out_dir;
       options.plot = !no_plot;
       options.quiet = quiet || json;
+      options.figure_formats = formats;
       const ex::RunOutcome r = ex::run_config(loaded, options);
       if (json) {
         std::cout << nlohmann::json{{"success", r.success}, {"status", r.status}, {"kind", loaded.kind->name},
@@ -153,6 +160,7 @@ int main(int argc, char** argv) {
     if (*suite) {
       suite_options.out = suite_out;
       suite_options.plot = !suite_no_plot;
+      suite_options.figure_formats = ex::check_figure_formats(suite_figure_formats);
       const ex::SuiteOutcome r = ex::run_suite(ex::experiments_dir(), suite_options);
       if (json) {
         std::cout << nlohmann::json{{"configs", r.configs}, {"failed", r.failed}, {"index", r.index.string()}}.dump()

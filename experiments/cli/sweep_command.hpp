@@ -1,5 +1,5 @@
 #pragma once
-// `mast sweep SWEEP.toml --out DIR [--threads N] [--plot] [--no-progress]`: the
+// `mast sweep SWEEP.toml --out DIR [--threads N] [--plot] [--figure-formats png,pdf,svg] [--no-progress]`: the
 // points of a sweep in parallel threads; under `mpirun -n K` spread over K ranks as well.
 #include <CLI/CLI.hpp>
 #include <string>
@@ -10,6 +10,7 @@ struct SweepArgs {
   std::string file, out;
   int threads = 1;
   bool plot = false, no_progress = false;
+  std::string figure_formats = "png";
   bool json = false;  // the outcome as one JSON object on stdout
 };
 

@@ -22,12 +22,32 @@ def read_csv(folder, name):
     return {h: [float(r[i]) for r in body] for i, h in enumerate(header)}
 
 
+FIGURE_FORMATS = ("png", "pdf", "svg")
+
+
+def figure_formats():
+    """The formats to draw, from MAST_FIGURE_FORMATS ("png,pdf,svg"; default "png"), which
+    `mast run --figure-formats` sets. PNG always comes first: the reports embed it."""
+    text = os.environ.get("MAST_FIGURE_FORMATS", "png")
+    formats = ["png"]
+    for f in text.split(","):
+        if f not in FIGURE_FORMATS:
+            sys.exit(f"MAST_FIGURE_FORMATS={text!r}: {f!r} is not one of {', '.join(FIGURE_FORMATS)}")
+        if f not in formats:
+            formats.append(f)
+    return formats
+
+
 def save(fig, folder, name):
-    """Writes the figure through a temporary file so a killed plot leaves no half image."""
-    path = os.path.join(folder, name)
-    tmp = os.path.join(folder, "." + name + ".tmp")
-    fig.savefig(tmp, dpi=130, bbox_inches="tight", format=name.rsplit(".", 1)[-1])
-    os.replace(tmp, path)
+    """Writes the figure, name.png at 130 dpi and beside it name.pdf and name.svg when asked
+    (figure_formats), each through a temporary file so a killed plot leaves no half image."""
+    stem = name.rsplit(".", 1)[0]
+    for fmt in figure_formats():
+        file = stem + "." + fmt
+        path = os.path.join(folder, file)
+        tmp = os.path.join(folder, "." + file + ".tmp")
+        fig.savefig(tmp, dpi=130, bbox_inches="tight", format=fmt)
+        os.replace(tmp, path)
     plt.close(fig)
 
 

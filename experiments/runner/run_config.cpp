@@ -1,5 +1,6 @@
 #include "mast/experiments/runner/run_config.hpp"
 
+#include <algorithm>
 #include <chrono>
 #include <cstdlib>
 #include <iostream>
@@ -35,11 +36,32 @@ std::string shell_quote(const std::string& s) {
 
 }  // namespace
 
-void draw_figures(const std::string& script, const fs::path& folder) {
+std::string check_figure_formats(const std::string& list) {
+  std::vector<std::string> formats{"png"};
+  std::size_t start = 0;
+  while (true) {
+    const std::size_t comma = list.find(',', start);
+    const std::string f = list.substr(start, comma == std::string::npos ? std::string::npos : comma - start);
+    if (f != "png" && f != "pdf" && f != "svg") {
+      throw InputError("figure formats '" + list + "': " + (f.empty() ? std::string("empty entry") : "'" + f + "'") +
+                       " is not a figure format (expected a comma-separated list of png, pdf, svg)");
+    }
+    if (std::find(formats.begin(), formats.end(), f) == formats.end()) formats.push_back(f);
+    if (comma == std::string::npos) break;
+    start = comma + 1;
+  }
+  std::string out;
+  for (const auto& f : formats) out += (out.empty() ? "" : ",") + f;
+  return out;
+}
+
+void draw_figures(const std::string& script, const fs::path& folder, const std::string& formats) {
   const fs::path path = experiments_dir() / "plot" / script;
   const char* python_env = std::getenv("MAST_PYTHON");
   const std::string python = python_env ? python_env : "/usr/bin/python3";
-  const std::string cmd = shell_quote(python) + " " + shell_quote(path.string()) + " " +
+  // The formats go in the command's own environment, so runs in parallel threads never share it.
+  const std::string cmd = "MAST_FIGURE_FORMATS=" + shell_quote(check_figure_formats(formats)) + " " +
+                          shell_quote(python) + " " + shell_quote(path.string()) + " " +
                           shell_quote(folder.string());
   const int rc = std::system(cmd.c_str());
   if (rc != 0) {
@@ -117,7 +139,7 @@ RunOutcome run_config(LoadedConfig& config, const RunOptions& options) {
   nlohmann::json plot_error;  // null, or why the figures are missing: the results are kept
   if (options.plot && !config.kind->plot_script.empty()) {
     try {
-      draw_figures(config.kind->plot_script, staged.staging());
+      draw_figures(config.kind->plot_script, staged.staging(), options.figure_formats);
     } catch (const std::runtime_error& e) {
       plot_error = e.what();
       std::cerr << "mast: warning: " << config.file.string() << ": figures not drawn, results kept: " << e.what()

@@ -32,6 +32,7 @@ struct RunOptions {
   std::filesystem::path out;  // empty: results/<config stem>
   bool plot = true;
   bool quiet = false;
+  std::string figure_formats = "png";  // check_figure_formats' form
 };
 
 struct RunOutcome {
@@ -50,7 +51,15 @@ RunOutcome run_config(LoadedConfig& config, const RunOptions& options);
 
 /// Runs experiments/plot/<script> on a results folder with Debian's python (MAST_PYTHON
 /// overrides /usr/bin/python3); throws std::runtime_error with the command when it fails.
-void draw_figures(const std::string& script, const std::filesystem::path& folder);
+/// `formats` (check_figure_formats' form) reaches the script as MAST_FIGURE_FORMATS: every
+/// figure is drawn as PNG and, beside it, in each other format listed.
+void draw_figures(const std::string& script, const std::filesystem::path& folder,
+                  const std::string& formats = "png");
+
+/// Checks a list of figure formats, comma-separated, each png, pdf or svg ("pdf,svg"), and
+/// returns it with png first and no repeats ("png,pdf,svg"): PNG is always drawn, as the reports
+/// embed it. Throws InputError naming the bad entry.
+std::string check_figure_formats(const std::string& list);
 
 /// The folder holding the shipped configs, data and plot scripts: the environment variable
 /// MAST_EXPERIMENTS_DIR if set, else <datadir>/mast/experiments beside the mast library's

@@ -38,7 +38,7 @@ void run_entry(Entry& e, const fs::path& root, const SuiteOptions& o) {
       so.progress = false;
       SweepCommunicator one;
       const SweepOutcome r = run_sweep(load_sweep(file), so, one);
-      if (o.plot) draw_sweep_figure(out);
+      if (o.plot) draw_sweep_figure(out, o.figure_formats);
       e.success = r.failed == 0;
       e.status = std::to_string(r.points) + " points, " + std::to_string(r.failed) + " failed";
     } else {
@@ -47,6 +47,7 @@ void run_entry(Entry& e, const fs::path& root, const SuiteOptions& o) {
       ro.out = out;
       ro.plot = o.plot;
       ro.quiet = true;
+      ro.figure_formats = o.figure_formats;
       const RunOutcome r = run_config(loaded, ro);
       e.success = r.success;
       e.status = r.status;
@@ -95,7 +96,9 @@ void describe(std::ostream& md, const Entry& e, const fs::path& out) {
 
 }  // namespace
 
-void draw_sweep_figure(const fs::path& sweep_out) { draw_figures("sweep.py", sweep_out); }
+void draw_sweep_figure(const fs::path& sweep_out, const std::string& formats) {
+  draw_figures("sweep.py", sweep_out, formats);
+}
 
 SuiteOutcome run_suite(const fs::path& experiments, const SuiteOptions& o) {
   std::vector<Entry> entries;

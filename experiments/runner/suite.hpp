@@ -13,6 +13,7 @@ struct SuiteOptions {
   std::filesystem::path out = "results";
   int threads = 1;          // configs run at once
   bool plot = true;
+  std::string figure_formats = "png";  // check_figure_formats' form
   std::vector<std::string> only;  // substrings of config paths; empty: all
 };
 
@@ -25,7 +26,8 @@ struct SuiteOutcome {
 /// and writes out/index.md. A failed config is reported and does not stop the others.
 SuiteOutcome run_suite(const std::filesystem::path& experiments, const SuiteOptions& options);
 
-/// Draws experiments/plot/sweep.py into a sweep's output folder (sweep.png).
-void draw_sweep_figure(const std::filesystem::path& sweep_out);
+/// Draws experiments/plot/sweep.py into a sweep's output folder (sweep.png, and the other
+/// `formats` of draw_figures).
+void draw_sweep_figure(const std::filesystem::path& sweep_out, const std::string& formats = "png");
 
 }  // namespace mast::experiments

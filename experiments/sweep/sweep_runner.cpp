@@ -84,6 +84,7 @@ void run_point(const SweepSpec& spec, const SweepPoint& point, long i, const Swe
     RunOptions ro;
     ro.out = p.ok;
     ro.plot = o.plot;
+    ro.figure_formats = o.figure_formats;
     ro.quiet = true;
     run_config(loaded, ro);
   } catch (const std::exception& e) {  // refused config or a throwing run: recorded, the rest go on

@@ -29,6 +29,7 @@ struct SweepRunOptions {
   std::filesystem::path out;
   int threads = 1;
   bool plot = false;      // draw each point's figures
+  std::string figure_formats = "png";  // of those figures: check_figure_formats' form
   bool progress = true;   // on a terminal only: points done, rate, time left
 };
 
