@@ -5,6 +5,9 @@
 
 #include "mast/experiments/consensus/mode_family_config.hpp"
 #include "mast/experiments/results/certificate_json.hpp"
+#include "mast/experiments/results/output_directory.hpp"
+#include "mast/experiments/results/provenance.hpp"
+#include "mast/experiments/results/progress.hpp"
 
 namespace mast::experiments {
 CLI::App* add_certify_command(CLI::App& app, CertifyArgs& args) {
@@ -16,11 +19,18 @@ CLI::App* add_certify_command(CLI::App& app, CertifyArgs& args) {
 }
 
 int run_certify_command(const CertifyArgs& args) {
-  const ModeFamilyConfig cfg = load_mode_family(args.file);
+  ModeFamilyConfig cfg = load_mode_family(args.file);
+  // At most five certificates, each a line on a terminal: a large family takes minutes.
+  Progress progress = Progress::on_stderr(5, "certify");
+  cfg.options.on_stage = [&](const std::string& stage) { progress.step(stage); };
   const auto c = problems::certify_dwell_time(cfg.family, cfg.options);
+  progress.finish();
   const auto j = certificate_json(cfg.family, c);
   if (args.json) {
-    std::cout << std::setprecision(10) << j.dump(2) << "\n";
+    nlohmann::json out = j;
+    out["provenance"] = provenance(read_file(args.file).value_or(""), 0);  // the mode family is the config
+    out["schema_version"] = schema_version;
+    std::cout << std::setprecision(10) << out.dump(2) << "\n";
     return 0;
   }
   const auto show = [](const nlohmann::json& v) { return v.is_null() ? std::string("not computed") : v.dump() + " s"; };

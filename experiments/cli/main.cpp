@@ -15,6 +15,7 @@
 #include "mast/experiments/cli/sweep_command.hpp"
 #include "mast/experiments/config/config_error.hpp"
 #include "mast/experiments/results/output_directory.hpp"
+#include "mast/experiments/results/progress.hpp"
 #include "mast/experiments/results/provenance.hpp"
 #include "mast/experiments/runner/list_configs.hpp"
 #include "mast/experiments/runner/run_config.hpp"
@@ -96,6 +97,9 @@ int main(int argc, char** argv) {
   }
   json = json || mintime_args.json || fit_args.json || fit_traffic_args.json || certify_args.json;
   mintime_args.json = fit_args.json = fit_traffic_args.json = certify_args.json = json;
+  // Progress lines (on a terminal only) for long single runs; the suite and sweeps run configs
+  // in parallel threads and report per config or point themselves.
+  ex::set_progress_allowed(!quiet && !json && !*suite && !*sweep);
 
   try {
     if (show_version) {

@@ -13,6 +13,7 @@
 #include "mast/experiments/traffic/traffic_config.hpp"
 #include "mast/experiments/traffic_fit/traffic_fit_config.hpp"
 #include "mast/experiments/traffic_fit/traffic_fit_kinds.hpp"
+#include "mast/experiments/results/progress.hpp"
 #include "mast/fitting/traffic/fit_lane_less.hpp"
 #include "mast/fitting/traffic/synthetic_traffic.hpp"
 
@@ -52,9 +53,11 @@ class IdentifiabilityExperiment : public Experiment {
     long evaluations = 0;
     fitting::LaneLessFitOptions fo;
     fo.solver = s_.solver;
+    Progress progress = Progress::on_stderr(static_cast<std::size_t>(s_.seeds), "identifiability fits");
     for (int k = 0; k < s_.seeds; ++k) {
       fitting::SyntheticOptions noise = s_.noise;
       noise.seed = s_.first_seed + static_cast<std::uint64_t>(k);
+      progress.step("seed " + std::to_string(noise.seed));
       const auto syn = fitting::synthetic_case(s_.truth.scene, s_.truth.tracks, s_.truth.options, noise,
                                                "seed " + std::to_string(noise.seed));
       const auto e = fitting::fit_lane_less({syn.c}, s_.setup, fo);

@@ -11,6 +11,7 @@
 #include "mast/experiments/config/config_error.hpp"
 #include "mast/experiments/traffic_fit/traffic_fit_config.hpp"
 #include "mast/experiments/traffic_fit/traffic_fit_kinds.hpp"
+#include "mast/experiments/results/progress.hpp"
 #include "mast/fitting/traffic/fit_lane_less.hpp"
 #include "mast/fitting/traffic/idm_fit.hpp"
 
@@ -112,7 +113,11 @@ class TrafficFitExperiment : public Experiment {
     fo.solver = c_.solver;
     fo.starts = c_.starts;
     fo.seed = c_.seed;
+    // A line per start on a terminal, for multi-start fits (one start is one solve: no line).
+    Progress progress = Progress::on_stderr(static_cast<std::size_t>(c_.starts), "traffic fit starts");
+    if (c_.starts > 1) fo.on_start = [&](int, int) { progress.step(c_.solver); };
     const fitting::LaneLessEstimate e = fitting::fit_lane_less(cases, c_.setup, fo);
+    progress.finish();
     nlohmann::json est = nlohmann::json::object();
     for (std::size_t q = 0; q < e.free.size(); ++q) {
       const auto i = static_cast<std::size_t>(e.free[q]);

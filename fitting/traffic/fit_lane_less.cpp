@@ -262,6 +262,7 @@ LaneLessEstimate fit_lane_less(const std::vector<IdentificationCase>& cases,
   double best = std::numeric_limits<double>::infinity();
   problems::LaneLessIdentificationProblem best_problem;
   for (int s = 0; s < options.starts; ++s) {
+    if (options.on_start) options.on_start(s, options.starts);
     Eigen::VectorXd start = theta0;
     if (s > 0)
       for (int q = 0; q < nf; ++q) {

@@ -9,6 +9,7 @@
 // optimum and s^2 = sum r^2 / (m - p), Cov = s^2 (J^T J)^{-1}. They assume independent errors
 // of the stated relative scales (sigma_x, sigma_y); errors correlated in time (e.g. a shaking
 // camera that moves every vehicle of a frame together) make them optimistic.
+#include <functional>
 #include <Eigen/Core>
 #include <limits>
 #include <string>
@@ -86,6 +87,8 @@ struct LaneLessFitOptions {
   nlp::SolverOptions solver_options;
   int starts = 1;                 // > 1: more starts, uniform in the bounds of the free parameters
   std::uint64_t seed = 1;
+  /// Called before each start with (start index from 0, starts): for progress displays.
+  std::function<void(int, int)> on_start;
 };
 
 struct LaneLessEstimate {

@@ -14,8 +14,12 @@ DwellTimeCertificate certify_dwell_time(const ModeFamily& family, const DwellTim
   const auto& modes = checked.modes;
   const auto& names = checked.names;
   const bool has_blocks = checked.blocks.size() == modes.size();
+  const auto stage = [&](const char* name) {
+    if (o.on_stage) o.on_stage(name);
+  };
   // (a) Morse, on the blocks when the modes split.
   c.morse.dwell_time = 0;
+  stage("morse");
   for (std::size_t s = 0; s < modes.size(); ++s) {
     c.morse.modes.push_back(has_blocks ? morse_bound_of_blocks(checked.blocks[s], names[s])
                                        : morse_bound(modes[s], names[s]));
@@ -28,6 +32,7 @@ DwellTimeCertificate certify_dwell_time(const ModeFamily& family, const DwellTim
   };
   // (b) Lyapunov version.
   if (o.lyapunov) {
+    stage("lyapunov");
     c.lyapunov = lyapunov_bound(checked);
     improve(c.lyapunov->dwell_time, "lyapunov");
   }
@@ -41,11 +46,13 @@ DwellTimeCertificate certify_dwell_time(const ModeFamily& family, const DwellTim
       g.basis = second_order_bases(checked, o.lmi_basis_degree);
       g.relative_tolerance = std::max(g.relative_tolerance, o.lmi_basis_relative_tolerance);
     }
+    stage("common lyapunov");
     c.common_lyapunov = common_lyapunov(modes, g, names);
     if (c.common_lyapunov->feasible) {
       improve(0, "common_lyapunov");
     } else if (modes.size() > 1) {
       if (g.upper_bound <= 0) g.upper_bound = c.dwell_time;
+      stage("lmi");
       try {
         c.lmi = geromel_colaneri_bound(modes, g, names);
         improve(c.lmi->dwell_time, "lmi");
@@ -89,6 +96,7 @@ DwellTimeCertificate certify_dwell_time(const ModeFamily& family, const DwellTim
       c.skipped.push_back("lower_bound: reduced search (cycles of 2, 150 evaluations per cycle, 6 probes) above "
                           "lmi_max_dimension");
     }
+    stage("lower bound");
     c.lower_bound = switching_lower_bound(modes, s, names);
   }
   if (c.dwell_time == 0) c.status = "stable under arbitrary switching";

@@ -8,6 +8,7 @@
 // unstable, so lower <= min(upper) always, and the true minimum dwell time lies in between.
 // The lower-bound search is capped at the smallest upper bound: no unstable sequence can have all
 // intervals above a valid dwell time.
+#include <functional>
 #include <optional>
 #include <string>
 #include <vector>
@@ -35,6 +36,9 @@ struct DwellTimeCertificateOptions {
   double lmi_basis_relative_tolerance = 1e-3;
   GeromelColaneriOptions geromel_colaneri;
   SwitchingLowerBoundOptions switching;
+  /// Called as each certificate starts ("morse", "lyapunov", "common lyapunov", "lmi", "lower
+  /// bound"; those not computed are not called): for progress displays.
+  std::function<void(const std::string& stage)> on_stage;
 };
 
 struct DwellTimeCertificate {
