@@ -9,7 +9,7 @@ foreach(folder solvers dynamics problems fitting experiments)
     target_link_libraries(test_${folder} PRIVATE mast_experiments GTest::gtest GTest::gtest_main ${CMAKE_DL_LIBS})
     target_include_directories(test_${folder} PRIVATE ${MAST_ROOT})  # tests/support/...
     target_compile_definitions(test_${folder} PRIVATE
-      MAST_SOURCE_DIR="${MAST_ROOT}" MAST_BINARY="$<TARGET_FILE:mast>")
+      MAST_SOURCE_DIR="${MAST_ROOT}" MAST_BINARY="$<TARGET_FILE:mast>" MAST_TEST_BUILD_TYPE="$<CONFIG>")
     gtest_discover_tests(test_${folder} DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600)
   endif()
 endforeach()

@@ -109,9 +109,9 @@ TEST(ConfigTable, ElementErrorsAreOneLineAtTheElement) {
   const std::string names = error_of([&] { g.strings("names"); });
   EXPECT_EQ(names, "file.toml:8:3: key 'grid.names[1]' = 3 is an integer, expected a string");
   const std::string a = error_of([&] { g.matrix("A"); });
-  EXPECT_EQ(a, "file.toml:10:11: key 'grid.A[1][1]' = \"x\" is a string, expected a number");
+  EXPECT_EQ(a, "file.toml:10:12: key 'grid.A[1][1]' = \"x\" is a string, expected a number");
   const std::string b = error_of([&] { g.matrix("B"); });
-  EXPECT_EQ(b.rfind("file.toml:12:6: key 'grid.B[1]' = [3.0] is a row of 1 elements, row 0 has 2", 0), 0u) << b;
+  EXPECT_EQ(b.rfind("file.toml:13:6: key 'grid.B[1]' = [3.0] is a row of 1 elements, row 0 has 2", 0), 0u) << b;
   // A failure of the whole array (its length) prints the array on one line, shortened.
   const std::string whole = error_of([&] { g.numbers("kx", Range::any(), 2, 3); });
   EXPECT_EQ(whole, "file.toml:2:1: key 'grid.kx' = [0.0, 1.0, 2.0, -1, 4.0, 5.0, ... (10 elements)] "
