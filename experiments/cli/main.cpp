@@ -18,11 +18,14 @@
 #include "mast/experiments/config/config_error.hpp"
 #include "mast/experiments/registry/shipped_kinds.hpp"
 #include "mast/experiments/results/output_directory.hpp"
+#include "mast/experiments/results/progress.hpp"
 #include "mast/experiments/results/provenance.hpp"
 
 namespace ex = mast::experiments;
 
 int main(int argc, char** argv) {
+  ex::set_command_line(argc, argv);  // for the provenance of every result this process writes
+  ex::set_command_line(argc, argv);  // for the provenance of every result this process writes
   CLI::App app{"mast: min-max time pursuit, consensus, quadrotor tuning and lane-less traffic, "
                "posed as optimisation problems"};
   app.require_subcommand(0, 1);
@@ -72,6 +75,9 @@ int main(int argc, char** argv) {
   }
   json = json || mintime_args.json || fit_args.json || fit_traffic_args.json || certify_args.json;
   mintime_args.json = fit_args.json = fit_traffic_args.json = certify_args.json = json;
+  // Progress lines (on a terminal only) for long single runs; the suite and sweeps run configs
+  // in parallel threads and report per config or point themselves.
+  ex::set_progress_allowed(!quiet && !json && !*suite && !*sweep);
 
   try {
     if (show_version) {

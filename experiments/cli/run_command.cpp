@@ -13,6 +13,7 @@ CLI::App* add_run_command(CLI::App& app, RunArgs& a) {
   run->add_option("config", a.config, "Experiment config (TOML)")->required();
   run->add_option("--out", a.out, "Output folder (default: results/<config name>)");
   run->add_flag("--no-plot", a.no_plot, "Skip the plotting step");
+  run->add_option("--figure-formats", a.figure_formats, kFigureFormatsHelp);
   run->add_option("--set", a.overrides,
                   "Override a config key, KEY=VALUE (repeatable; dotted keys, [i] for array elements, "
                   "as in sweep files); the results keep the config as run");
@@ -20,6 +21,7 @@ CLI::App* add_run_command(CLI::App& app, RunArgs& a) {
 }
 
 int run_run_command(const RunArgs& a, const ExperimentKinds& kinds) {
+  const std::string formats = check_figure_formats(a.figure_formats);  // bad input before any work
   std::vector<std::pair<std::string, nlohmann::json>> values;
   for (const auto& o : a.overrides) values.push_back(parse_key_value(o));
   LoadedConfig loaded = load_config(kinds, a.config, values);
@@ -27,6 +29,7 @@ int run_run_command(const RunArgs& a, const ExperimentKinds& kinds) {
   options.out = a.out;
   options.plot = !a.no_plot;
   options.quiet = a.quiet || a.json;
+  options.figure_formats = formats;
   const RunOutcome r = run_config(loaded, options);
   if (a.json) {
     std::cout << nlohmann::json{{"success", r.success}, {"status", r.status}, {"kind", loaded.kind->name},

@@ -9,10 +9,14 @@
 
 namespace mast::experiments {
 
+inline constexpr const char* kFigureFormatsHelp =
+    "Figure formats: png (default; always drawn), and pdf and/or svg beside it, e.g. png,pdf,svg";
+
 struct RunArgs {
   std::string config, out;
   bool no_plot = false;
   std::vector<std::string> overrides;  // KEY=VALUE
+  std::string figure_formats = "png";  // png, and pdf and/or svg beside it
   bool json = false, quiet = false;
 };
 

@@ -3,6 +3,7 @@
 #include <iostream>
 
 #include "mast/experiments/cli/exit_status.hpp"
+#include "mast/experiments/cli/run_command.hpp"
 #include "mast/experiments/runner/list_configs.hpp"
 #include "mast/experiments/runner/run_config.hpp"
 #include "mast/experiments/runner/suite.hpp"
@@ -34,6 +35,7 @@ CLI::App* add_suite_command(CLI::App& app, SuiteArgs& a) {
       ->check(CLI::Range(1, 1024));
   suite->add_option("--only", a.only, "Run only configs whose path contains one of these");
   suite->add_flag("--no-plot", a.no_plot, "Skip the plotting steps");
+  suite->add_option("--figure-formats", a.figure_formats, kFigureFormatsHelp);
   return suite;
 }
 
@@ -43,6 +45,7 @@ int run_suite_command(const SuiteArgs& a, const ExperimentKinds& kinds) {
   o.threads = a.threads;
   o.only = a.only;
   o.plot = !a.no_plot;
+  o.figure_formats = check_figure_formats(a.figure_formats);
   o.quiet = a.quiet || a.json;
   const SuiteOutcome r = run_suite(kinds, experiments_dir(), o);
   if (a.json) {

@@ -21,6 +21,7 @@ struct SuiteArgs {
   int threads = 1;
   std::vector<std::string> only;
   bool no_plot = false;
+  std::string figure_formats = "png";
   bool json = false, quiet = false;
 };
 

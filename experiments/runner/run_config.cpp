@@ -1,5 +1,6 @@
 #include "mast/experiments/runner/run_config.hpp"
 
+#include <algorithm>
 #include <chrono>
 #include <cstdlib>
 #include <iostream>
@@ -36,11 +37,32 @@ std::string shell_quote(const std::string& s) {
 
 }  // namespace
 
-void draw_figures(const std::string& script, const fs::path& folder) {
+std::string check_figure_formats(const std::string& list) {
+  std::vector<std::string> formats{"png"};
+  std::size_t start = 0;
+  while (true) {
+    const std::size_t comma = list.find(',', start);
+    const std::string f = list.substr(start, comma == std::string::npos ? std::string::npos : comma - start);
+    if (f != "png" && f != "pdf" && f != "svg") {
+      throw InputError("figure formats '" + list + "': " + (f.empty() ? std::string("empty entry") : "'" + f + "'") +
+                       " is not a figure format (expected a comma-separated list of png, pdf, svg)");
+    }
+    if (std::find(formats.begin(), formats.end(), f) == formats.end()) formats.push_back(f);
+    if (comma == std::string::npos) break;
+    start = comma + 1;
+  }
+  std::string out;
+  for (const auto& f : formats) out += (out.empty() ? "" : ",") + f;
+  return out;
+}
+
+void draw_figures(const std::string& script, const fs::path& folder, const std::string& formats) {
   const fs::path path = experiments_dir() / "plot" / script;
   const char* python_env = std::getenv("MAST_PYTHON");
   const std::string python = python_env ? python_env : "/usr/bin/python3";
-  const std::string cmd = shell_quote(python) + " " + shell_quote(path.string()) + " " +
+  // The formats go in the command's own environment, so runs in parallel threads never share it.
+  const std::string cmd = "MAST_FIGURE_FORMATS=" + shell_quote(check_figure_formats(formats)) + " " +
+                          shell_quote(python) + " " + shell_quote(path.string()) + " " +
                           shell_quote(folder.string());
   const int rc = std::system(cmd.c_str());
   if (rc != 0) {
@@ -77,6 +99,7 @@ LoadedConfig load_config_text(const ExperimentKinds& kinds, const std::string& t
   LoadedConfig loaded;
   loaded.file = file;
   loaded.text = text;
+  DataFileLog data_files;  // the data files the kind reads while parsing
   ConfigTable root = ConfigTable::parse(loaded.text, file.string());  // hash and copy match what ran
   const ConfigTable head = root.table("experiment");
   loaded.kind = &kind_named(kinds, head.choice("kind", kind_names(kinds)));
@@ -84,6 +107,7 @@ LoadedConfig load_config_text(const ExperimentKinds& kinds, const std::string& t
   loaded.seed = static_cast<std::uint64_t>(head.integer_or("seed", 0, Range::non_negative()));
   loaded.experiment = loaded.kind->parse(root);
   root.finish();
+  loaded.data_files = data_files.files();
   return loaded;
 }
 
@@ -91,10 +115,11 @@ RunOutcome run_config(LoadedConfig& config, const RunOptions& options) {
   using clock = std::chrono::steady_clock;
   const fs::path out = options.out.empty() ? fs::path("results") / config.file.stem() : options.out;
   nlohmann::json summary;
+  summary["schema_version"] = schema_version;
   summary["experiment"] = {{"kind", config.kind->name},
                            {"description", config.description},
                            {"config_file", config.file.string()}};
-  summary["provenance"] = provenance(config.text, config.seed);
+  summary["provenance"] = provenance(config.text, config.seed, config.data_files);
   summary["inputs"] = config.experiment->inputs();
 
   StagedOutput staged(out);
@@ -116,7 +141,7 @@ RunOutcome run_config(LoadedConfig& config, const RunOptions& options) {
   nlohmann::json plot_error;  // null, or why the figures are missing: the results are kept
   if (options.plot && !config.kind->plot_script.empty()) {
     try {
-      draw_figures(config.kind->plot_script, staged.staging());
+      draw_figures(config.kind->plot_script, staged.staging(), options.figure_formats);
     } catch (const std::runtime_error& e) {
       plot_error = e.what();
       std::cerr << "mast: warning: " << config.file.string() << ": figures not drawn, results kept: " << e.what()

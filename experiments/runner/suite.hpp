@@ -16,6 +16,7 @@ struct SuiteOptions {
   int threads = 1;          // configs run at once
   bool plot = true;
   bool quiet = false;       // no "ok" line per config (failures still go to stderr)
+  std::string figure_formats = "png";  // check_figure_formats' form
   std::vector<std::string> only;  // substrings of config paths; empty: all
 };
 
@@ -29,7 +30,8 @@ struct SuiteOutcome {
 SuiteOutcome run_suite(const ExperimentKinds& kinds, const std::filesystem::path& experiments,
                        const SuiteOptions& options);
 
-/// Draws experiments/plot/sweep.py into a sweep's output folder (sweep.png).
-void draw_sweep_figure(const std::filesystem::path& sweep_out);
+/// Draws experiments/plot/sweep.py into a sweep's output folder (sweep.png, and the other
+/// `formats` of draw_figures).
+void draw_sweep_figure(const std::filesystem::path& sweep_out, const std::string& formats = "png");
 
 }  // namespace mast::experiments

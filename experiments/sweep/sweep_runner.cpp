@@ -13,6 +13,7 @@
 
 #include "mast/experiments/config/config_error.hpp"
 #include "mast/experiments/results/output_directory.hpp"
+#include "mast/experiments/results/progress.hpp"
 #include "mast/experiments/results/provenance.hpp"
 #include "mast/experiments/runner/run_config.hpp"
 #include "mast/experiments/sweep/toml_override.hpp"
@@ -49,34 +50,6 @@ fs::path point_config_file(const SweepSpec& spec, long i) {
   return spec.base.parent_path() / (spec.base.stem().string() + "." + point_name(i) + ".toml");
 }
 
-// Terminal progress: points done, rate and time left, redrawn at most twice a second; silent
-// when stderr is not a terminal (logs stay clean).
-class Progress {
- public:
-  Progress(long total, bool enabled) : total_(total), on_(enabled && ::isatty(2)), t0_(clock::now()) {}
-  void tick() {
-    const long done = ++done_;
-    if (!on_) return;
-    std::lock_guard lock(m_);
-    const double s = std::chrono::duration<double>(clock::now() - t0_).count();
-    if (done < total_ && s - last_ < 0.5) return;
-    last_ = s;
-    const double rate = done / std::max(s, 1e-9);
-    std::fprintf(stderr, "\rsweep: %ld/%ld points, %.2f points/s, %.0f s left   ", done, total_, rate,
-                 (total_ - done) / std::max(rate, 1e-9));
-    if (done == total_) std::fprintf(stderr, "\n");
-  }
-
- private:
-  using clock = std::chrono::steady_clock;
-  long total_;
-  bool on_;
-  clock::time_point t0_;
-  std::atomic<long> done_{0};
-  std::mutex m_;
-  double last_ = -1;
-};
-
 void run_point(const ExperimentKinds& kinds, const SweepSpec& spec, const SweepPoint& point, long i, const SweepRunOptions& o) {
   const PointPaths p = paths_of(o.out, i);
   try {
@@ -85,6 +58,7 @@ void run_point(const ExperimentKinds& kinds, const SweepSpec& spec, const SweepP
     RunOptions ro;
     ro.out = p.ok;
     ro.plot = o.plot;
+    ro.figure_formats = o.figure_formats;
     ro.quiet = true;
     run_config(loaded, ro);
   } catch (const std::exception& e) {  // refused config or a throwing run: recorded, the rest go on
@@ -222,12 +196,12 @@ SweepOutcome run_sweep(const ExperimentKinds& kinds, const SweepSpec& spec, cons
     if (paths_of(o.out, i).done()) ++outcome.skipped;
     else mine.push_back(i);
   }
-  Progress progress(static_cast<long>(mine.size()), o.progress && comm.rank() == 0);
+  Progress progress(std::cerr, o.progress && comm.rank() == 0 && stderr_is_terminal(), mine.size(), "sweep points");
   std::atomic<std::size_t> next{0};
   auto worker = [&] {
     for (std::size_t k; (k = next++) < mine.size();) {
       run_point(kinds, spec, points[static_cast<std::size_t>(mine[k])], mine[k], o);
-      progress.tick();
+      progress.step_with_rate();
     }
   };
   std::vector<std::thread> pool;

@@ -167,15 +167,9 @@ solvers::Problem euclidean_min_max_problem(const Eigen::Vector2d& z0, const Eige
   const double half = residual_half_width(beta, beta0, set);
   const double inner = residual_inner_radius(beta, beta0, set);
   const double T = duration_guess;
-  MinTimeSpec spec;
-  spec.initial_state.resize(4);
-  spec.initial_state << z0, zdot0;
-  spec.final_state = Eigen::VectorXd::Zero(4);
-  spec.input_lower = Eigen::VectorXd::Constant(2, -half);
-  spec.input_upper = Eigen::VectorXd::Constant(2, half);
-  spec.duration_guess = T;
-  spec.duration_max = 100.0 * T + 10.0;
-  spec.grid = grid;
+  Eigen::VectorXd x0(4);
+  x0 << z0, zdot0;
+  const MinTimeSpec spec = box_transfer_spec(x0, Eigen::VectorXd::Zero(4), half, T, grid);
   solvers::Problem problem = min_time_problem<Model>(spec);
 
   // The cubic through (z0, zdot0) and the origin, per axis; its acceleration scaled into the

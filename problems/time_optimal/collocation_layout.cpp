@@ -5,25 +5,34 @@
 namespace mast::problems {
 namespace {
 
-using RowMajor = Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>;
-
+// Entry k * width + j of a block is column j of point k.
 Eigen::MatrixXd by_point(const Eigen::VectorXd& block, int width, const std::string& name) {
   if (width <= 0 || block.size() % width != 0)
     throw std::invalid_argument("collocation block '" + name + "' has " + std::to_string(block.size()) +
                                 " entries, not a multiple of " + std::to_string(width));
-  return Eigen::Map<const RowMajor>(block.data(), block.size() / width, width);
+  const Eigen::Index points = block.size() / width;
+  Eigen::MatrixXd out(points, width);
+  for (Eigen::Index k = 0; k < points; ++k)
+    for (Eigen::Index j = 0; j < width; ++j) out(k, j) = block(k * width + j);
+  return out;
 }
 
 Eigen::VectorXd flat(const Eigen::MatrixXd& rows) {
-  const RowMajor r = rows;
-  return Eigen::Map<const Eigen::VectorXd>(r.data(), r.size());
+  Eigen::VectorXd out(rows.size());
+  for (Eigen::Index k = 0; k < rows.rows(); ++k)
+    for (Eigen::Index j = 0; j < rows.cols(); ++j) out(k * rows.cols() + j) = rows(k, j);
+  return out;
 }
 
 }  // namespace
 
 CollocationBlocks CollocationBlocks::phase(int k) {
-  const std::string s = "_" + std::to_string(k);
-  return {"duration" + s, "states" + s, "inputs" + s};
+  CollocationBlocks b;
+  for (std::string* name : {&b.duration, &b.states, &b.inputs}) {
+    *name += '_';
+    *name += std::to_string(k);
+  }
+  return b;
 }
 
 CollocationTrajectory read_trajectory(const solvers::Problem& problem, const Eigen::VectorXd& x,

@@ -16,14 +16,7 @@ namespace {
 CollocationTransfer solve_from(double x0, double v0, double xf, double vf, double accel_max,
                                const CollocationGrid& grid, double T, const solvers::Solver& solver) {
   using Model = dynamics::DoubleIntegrator1D;
-  MinTimeSpec spec;
-  spec.initial_state = Eigen::Vector2d(x0, v0);
-  spec.final_state = Eigen::Vector2d(xf, vf);
-  spec.input_lower = Eigen::VectorXd::Constant(1, -accel_max);
-  spec.input_upper = Eigen::VectorXd::Constant(1, accel_max);
-  spec.duration_guess = T;
-  spec.duration_max = 100.0 * T + 10.0;
-  spec.grid = grid;
+  const MinTimeSpec spec = box_transfer_spec(Eigen::Vector2d(x0, v0), Eigen::Vector2d(xf, vf), accel_max, T, grid);
 
   solvers::Problem problem = min_time_problem<Model>(spec);
   // A dynamically consistent guess: the cubic through both end states over the guessed

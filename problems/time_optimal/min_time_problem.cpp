@@ -4,6 +4,20 @@
 
 namespace mast::problems {
 
+MinTimeSpec box_transfer_spec(const Eigen::VectorXd& x0, const Eigen::VectorXd& xf, double half_width, double T,
+                              const CollocationGrid& grid) {
+  MinTimeSpec spec;
+  spec.initial_state = x0;
+  spec.final_state = xf;
+  const Eigen::Index inputs = x0.size() / 2;  // double integrators: one input per axis
+  spec.input_lower = Eigen::VectorXd::Constant(inputs, -half_width);
+  spec.input_upper = Eigen::VectorXd::Constant(inputs, half_width);
+  spec.duration_guess = T;
+  spec.duration_max = 100.0 * T + 10.0;
+  spec.grid = grid;
+  return spec;
+}
+
 PointStateConstraint::PointStateConstraint(std::string name, std::string states, int point,
                                            Eigen::VectorXd target)
     : solvers::ConstraintBlock(std::move(name), {std::move(states)},

@@ -48,6 +48,12 @@ class DurationCost : public solvers::CostTerm {
   }
 };
 
+/// A double-integrator transfer from x0 to xf with inputs in the box [-half_width, half_width] on
+/// every input, around a guessed duration T (s): the upper bound 100 T + 10 s never binds at the
+/// answer, it only keeps the solver's steps finite.
+MinTimeSpec box_transfer_spec(const Eigen::VectorXd& x0, const Eigen::VectorXd& xf, double half_width, double T,
+                              const CollocationGrid& grid);
+
 /// Checks sizes and bounds of a spec; throws std::invalid_argument naming the field.
 void validate_min_time_spec(const MinTimeSpec& spec, int state_size, int input_size);
 
