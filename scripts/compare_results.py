@@ -1,7 +1,8 @@
 #!/usr/bin/env python3
 """Compares two results folders (two `mast suite --out` trees, or two runs) number by number:
 every CSV cell and every number under "outputs" in summary.json, sweep.json and the like.
-Timings, provenance and file lists are left out; text cells must be equal.
+Timings, provenance and file lists are left out; text cells must be equal; fields that only the
+new tree has are listed once as added.
 
     /usr/bin/python3 scripts/compare_results.py OLD NEW [--rtol 1e-9] [--atol 1e-12]
 
@@ -17,6 +18,9 @@ import sys
 
 SKIP_KEYS = {"provenance", "timings_s", "files", "started_utc", "wall_time_s", "seconds", "config_file",
              "out", "figures_error"}
+
+
+ADDED = set()
 
 
 def close(a, b, rtol, atol):
@@ -73,8 +77,11 @@ def walk_json(a, b, path, rtol, atol, out):
         for k in sorted(set(a) | set(b)):
             if k in SKIP_KEYS:
                 continue
-            if k not in a or k not in b:
-                out.append(f"{path}.{k}: only in {'new' if k in b else 'old'}")
+            if k not in a:  # a field the new revision adds: listed once, not a difference
+                ADDED.add(f"{path}.{k}")
+                continue
+            if k not in b:
+                out.append(f"{path}.{k}: only in old")
                 continue
             walk_json(a[k], b[k], f"{path}.{k}", rtol, atol, out)
     elif isinstance(a, list) and isinstance(b, list):
@@ -129,6 +136,8 @@ def main(argv):
                 same += 1
                 for n in notes:
                     print(f"{rel}: every number agrees; column {n} (now text)")
+    for field in sorted(ADDED):
+        print(f"added in new: {field}")
     print(f"{same} files agree within rtol {rtol:g}, atol {atol:g}; {differ} differ")
     return 1 if differ else 0
 

@@ -7,6 +7,7 @@
 #include <iostream>
 #include <thread>
 
+#include "mast/common/assert.hpp"
 #include "mast/experiments/cli/certify_command.hpp"
 #include "mast/experiments/cli/exit_status.hpp"
 #include "mast/experiments/cli/fit_command.hpp"
@@ -115,6 +116,8 @@ int main(int argc, char** argv) {
     return ex::report_error(json, ex::exit_io, e.what());
   } catch (const std::filesystem::filesystem_error& e) {
     return ex::report_error(json, ex::exit_io, e.what());
+  } catch (const mast::common::InternalError& e) {  // MAST_ASSERT: the message says it is a bug
+    return ex::report_error(json, ex::exit_internal, e.what());
   } catch (const std::exception& e) {
     return ex::report_error(json, ex::exit_internal, std::string("internal error: ") + e.what());
   }

@@ -8,18 +8,12 @@
 #include <utility>
 
 #include "mast/dynamics/graphs/communication_graph.hpp"
+#include "mast/common/text.hpp"
 
 namespace mast::problems {
 namespace {
 
 std::string agent(int i) { return "agent " + std::to_string(i); }
-
-std::string number(double x) {
-  std::ostringstream s;
-  s.precision(6);
-  s << x;
-  return s.str();
-}
 
 }  // namespace
 
@@ -42,15 +36,15 @@ void validate_pursuit_tree(const PursuitTree& tree) {
   for (int i = 0; i < n; ++i)
     if (!std::isfinite(tree.accel_bound[i]) || tree.accel_bound[i] < 0)
       throw std::invalid_argument("pursuit tree: " + agent(i) + " has acceleration bound " +
-                                  number(tree.accel_bound[i]) + " m/s^2 (must be finite and >= 0)");
+                                  common::shortest(tree.accel_bound[i]) + " m/s^2 (must be finite and >= 0)");
   for (int i = 0; i < n; ++i) {
     if (i == tree.leader) continue;
     const int p = tree.parent[i];
     if (!(tree.accel_bound[i] > tree.accel_bound[p]))
       throw std::invalid_argument(
           "pursuit tree: follower " + agent(i) + " has bound beta_i = " +
-          number(tree.accel_bound[i]) + " m/s^2, not greater than its parent " + agent(p) +
-          "'s beta_p = " + number(tree.accel_bound[p]) +
+          common::shortest(tree.accel_bound[i]) + " m/s^2, not greater than its parent " + agent(p) +
+          "'s beta_p = " + common::shortest(tree.accel_bound[p]) +
           " m/s^2: the law (5.5)-(5.6) needs beta_i > beta_p");
   }
 }
@@ -62,7 +56,7 @@ void validate_pursuit_tree(const PursuitTree& tree, const std::vector<AxisState>
     throw std::invalid_argument("pursuit tree: " + std::to_string(states.size()) + " states for " +
                                 std::to_string(tree.size()) + " agents");
   if (!std::isfinite(r) || r <= 0)
-    throw std::invalid_argument("pursuit tree: communication radius r = " + number(r) +
+    throw std::invalid_argument("pursuit tree: communication radius r = " + common::shortest(r) +
                                 " m must be finite and > 0");
   for (int i = 0; i < tree.size(); ++i) {
     if (!std::isfinite(states[i].position) || !std::isfinite(states[i].velocity))
@@ -72,8 +66,8 @@ void validate_pursuit_tree(const PursuitTree& tree, const std::vector<AxisState>
     const double d = std::abs(states[i].position - states[p].position);
     if (d > r)
       throw std::invalid_argument("pursuit tree: parent " + agent(p) + " of " + agent(i) +
-                                  " is outside communication range: |x_i - x_p| = " + number(d) +
-                                  " m > r = " + number(r) + " m");
+                                  " is outside communication range: |x_i - x_p| = " + common::shortest(d) +
+                                  " m > r = " + common::shortest(r) + " m");
   }
 }
 
