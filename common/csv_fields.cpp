@@ -89,16 +89,26 @@ std::string csv_quote(std::string_view field) {
   return out + '"';
 }
 
+std::string duplicate_column(const std::vector<std::string>& names) {
+  for (std::size_t c = 0; c < names.size(); ++c)
+    for (std::size_t d = 0; d < c; ++d)
+      if (names[d] == names[c])
+        return "column '" + names[c] + "' appears twice (fields " + std::to_string(d + 1) + " and " +
+               std::to_string(c + 1) + ")";
+  return {};
+}
+
+std::string missing_column(std::string_view name, const std::vector<std::string>& header,
+                           const std::vector<std::string>& required) {
+  return "missing required column '" + std::string(name) + "' (header: " + join(header) + "; required: " +
+         join(required) + ")";
+}
+
 CsvHeader::CsvHeader(std::vector<std::string> names, std::string source, std::size_t line)
     : names_(std::move(names)), source_(std::move(source)), line_(line) {
   if (!names_.empty() && names_.front().rfind("\xEF\xBB\xBF", 0) == 0) names_.front().erase(0, 3);
-  for (std::size_t c = 0; c < names_.size(); ++c) {
-    for (std::size_t d = 0; d < c; ++d) {
-      if (names_[d] == names_[c])
-        throw std::invalid_argument(at_line(source_, line_) + "column '" + names_[c] + "' appears twice (fields " +
-                                    std::to_string(d + 1) + " and " + std::to_string(c + 1) + ")");
-    }
-  }
+  if (const std::string twice = duplicate_column(names_); !twice.empty())
+    throw std::invalid_argument(at_line(source_, line_) + twice);
 }
 
 std::size_t CsvHeader::find(std::string_view name) const {
@@ -109,9 +119,7 @@ std::size_t CsvHeader::find(std::string_view name) const {
 
 std::size_t CsvHeader::require(std::string_view name, const std::vector<std::string>& required) const {
   const std::size_t c = find(name);
-  if (c == std::string::npos)
-    throw std::invalid_argument(at_line(source_, line_) + "missing required column '" + std::string(name) +
-                                "' (header: " + join(names_) + "; required: " + join(required) + ")");
+  if (c == std::string::npos) throw std::invalid_argument(at_line(source_, line_) + missing_column(name, names_, required));
   return c;
 }
 

@@ -45,6 +45,14 @@ bool parse_number(std::string_view field, double& value);
 /// white space at either end, so that split_csv reads it back unchanged.
 std::string csv_quote(std::string_view field);
 
+/// "column 'x' appears twice (fields i and j)" for the first name given twice; empty when the
+/// names are distinct. Callers prefix the place ("source:line: ").
+std::string duplicate_column(const std::vector<std::string>& names);
+
+/// "missing required column 'x' (header: ...; required: ...)", for a header that lacks `name`.
+std::string missing_column(std::string_view name, const std::vector<std::string>& header,
+                           const std::vector<std::string>& required);
+
 /// A header line: the column names and where they are.
 class CsvHeader {
  public:

@@ -16,13 +16,7 @@ CsvTable::CsvTable(std::vector<std::string> columns, const std::vector<std::stri
       is_text_(columns_.size(), false),
       numbers_(columns_.size()),
       text_(columns_.size()) {
-  for (std::size_t c = 0; c < columns_.size(); ++c) {
-    for (std::size_t d = 0; d < c; ++d) {
-      if (columns_[d] == columns_[c])
-        throw std::invalid_argument("column '" + columns_[c] + "' appears twice (fields " + std::to_string(d + 1) +
-                                    " and " + std::to_string(c + 1) + ")");
-    }
-  }
+  if (const std::string twice = duplicate_column(columns_); !twice.empty()) throw std::invalid_argument(twice);
   for (const auto& t : text_columns) is_text_[index(t)] = true;
 }
 
@@ -34,8 +28,7 @@ std::size_t CsvTable::find(const std::string& name) const {
 void CsvTable::require_columns(const std::vector<std::string>& required, const std::string& source) const {
   for (const auto& name : required) {
     if (find(name) == std::string::npos)
-      throw std::invalid_argument(at_line(source, header_line_) + "missing required column '" + name +
-                                  "' (header: " + join(columns_) + "; required: " + join(required) + ")");
+      throw std::invalid_argument(at_line(source, header_line_) + missing_column(name, columns_, required));
   }
 }
 
@@ -45,11 +38,14 @@ std::size_t CsvTable::index(const std::string& name) const {
   return c;
 }
 
-void CsvTable::add_row(const std::vector<double>& row) {
-  if (row.size() != columns_.size()) {
-    throw std::invalid_argument("CSV row has " + std::to_string(row.size()) + " values, header has " +
+void CsvTable::check_width(std::size_t values) const {
+  if (values != columns_.size())
+    throw std::invalid_argument("CSV row has " + std::to_string(values) + " values, header has " +
                                 std::to_string(columns_.size()));
-  }
+}
+
+void CsvTable::add_row(const std::vector<double>& row) {
+  check_width(row.size());
   for (std::size_t c = 0; c < row.size(); ++c) {
     if (is_text_[c]) throw std::invalid_argument("CSV column '" + columns_[c] + "' holds text, not a number");
   }
@@ -58,10 +54,7 @@ void CsvTable::add_row(const std::vector<double>& row) {
 }
 
 void CsvTable::add_cells(const std::vector<Cell>& row) {
-  if (row.size() != columns_.size()) {
-    throw std::invalid_argument("CSV row has " + std::to_string(row.size()) + " values, header has " +
-                                std::to_string(columns_.size()));
-  }
+  check_width(row.size());
   for (std::size_t c = 0; c < row.size(); ++c) {
     if (is_text_[c] != std::holds_alternative<std::string>(row[c]))
       throw std::invalid_argument("CSV column '" + columns_[c] + "' holds " + (is_text_[c] ? "text" : "numbers") +
@@ -88,7 +81,10 @@ const std::vector<std::string>& CsvTable::text_column(const std::string& name) c
 
 std::string CsvTable::to_csv() const {
   std::string out;
-  for (std::size_t c = 0; c < columns_.size(); ++c) out += (c ? "," : "") + csv_quote(columns_[c]);
+  for (std::size_t c = 0; c < columns_.size(); ++c) {
+    if (c) out += ',';
+    out += csv_quote(columns_[c]);
+  }
   out += '\n';
   char buf[32];
   for (std::size_t r = 0; r < rows(); ++r) {

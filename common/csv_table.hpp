@@ -59,6 +59,7 @@ class CsvTable {
 
  private:
   std::size_t index(const std::string& name) const;
+  void check_width(std::size_t values) const;  // throws std::invalid_argument
 
   std::vector<std::string> columns_;
   std::vector<bool> is_text_;

@@ -47,6 +47,15 @@ std::string join(const std::vector<int>& items, std::string_view separator) {
   return join(s, separator);
 }
 
+std::string shell_quote(std::string_view text) {
+  std::string out = "'";
+  for (char c : text) {
+    if (c == '\'') out += "'\\''";
+    else out += c;
+  }
+  return out + "'";
+}
+
 std::string at_line(std::string_view source, std::size_t line) {
   return std::string(source) + ":" + std::to_string(line) + ": ";
 }

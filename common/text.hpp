@@ -24,6 +24,9 @@ std::string quoted_list(const std::vector<std::string>& items);
 /// join() of integers.
 std::string join(const std::vector<int>& items, std::string_view separator = ", ");
 
+/// The text as one word for a POSIX shell: in single quotes, each ' written as '\''.
+std::string shell_quote(std::string_view text);
+
 /// "source:line: "
 std::string at_line(std::string_view source, std::size_t line);
 

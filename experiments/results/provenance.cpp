@@ -4,6 +4,7 @@
 #include <ctime>
 #include <mutex>
 
+#include "mast/common/text.hpp"
 #include "mast/experiments/config/config_error.hpp"
 #include "mast/experiments/results/output_directory.hpp"
 #include "mast/experiments/results/sha256.hpp"
@@ -28,9 +29,7 @@ std::string& recorded_command_line() {
 // An argument as a shell would need it: bare when it has no special characters.
 std::string quoted(const std::string& arg) {
   if (!arg.empty() && arg.find_first_of(" \t\n'\"\\$`*?[]{}()<>|&;#~") == std::string::npos) return arg;
-  std::string out = "'";
-  for (char c : arg) out += (c == '\'') ? std::string("'\\''") : std::string(1, c);
-  return out + "'";
+  return common::shell_quote(arg);
 }
 
 }  // namespace

@@ -11,6 +11,7 @@
 #include "mast/experiments/results/provenance.hpp"
 #include "mast/experiments/sweep/toml_override.hpp"
 #include "mast/common/assert.hpp"
+#include "mast/common/text.hpp"
 
 namespace mast::experiments {
 namespace fs = std::filesystem;
@@ -29,12 +30,6 @@ const ExperimentKind& kind_named(const ExperimentKinds& kinds, const std::string
   MAST_UNREACHABLE("unregistered experiment kind " + name);
 }
 
-std::string shell_quote(const std::string& s) {
-  std::string out = "'";
-  for (char c : s) out += (c == '\'') ? std::string("'\\''") : std::string(1, c);
-  return out + "'";
-}
-
 }  // namespace
 
 std::string check_figure_formats(const std::string& list) {
@@ -51,9 +46,7 @@ std::string check_figure_formats(const std::string& list) {
     if (comma == std::string::npos) break;
     start = comma + 1;
   }
-  std::string out;
-  for (const auto& f : formats) out += (out.empty() ? "" : ",") + f;
-  return out;
+  return common::join(formats, ",");
 }
 
 void draw_figures(const std::string& script, const fs::path& folder, const std::string& formats) {
@@ -61,9 +54,9 @@ void draw_figures(const std::string& script, const fs::path& folder, const std::
   const char* python_env = std::getenv("MAST_PYTHON");
   const std::string python = python_env ? python_env : "/usr/bin/python3";
   // The formats go in the command's own environment, so runs in parallel threads never share it.
-  const std::string cmd = "MAST_FIGURE_FORMATS=" + shell_quote(check_figure_formats(formats)) + " " +
-                          shell_quote(python) + " " + shell_quote(path.string()) + " " +
-                          shell_quote(folder.string());
+  const std::string cmd = "MAST_FIGURE_FORMATS=" + common::shell_quote(check_figure_formats(formats)) + " " +
+                          common::shell_quote(python) + " " + common::shell_quote(path.string()) + " " +
+                          common::shell_quote(folder.string());
   const int rc = std::system(cmd.c_str());
   if (rc != 0) {
     throw std::runtime_error("plotting step failed (exit " +

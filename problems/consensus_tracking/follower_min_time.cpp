@@ -46,22 +46,14 @@ class PhaseDefects final : public solvers::ConstraintBlock {
     inner_->jacobian(x, k, values);
   }
 
-  static std::string name_of(const std::string& what, int k) {
-    std::string s = what;
-    s += '_';
-    s += std::to_string(k);
-    return s;
-  }
-
  private:
   PhaseDefects(std::shared_ptr<const CollocationDefects<Model>> inner, int k)
-      : solvers::ConstraintBlock(name_of("defects", k), inner->touched(), inner->lower(),
+      : solvers::ConstraintBlock(phase_block("defects", k), inner->touched(), inner->lower(),
                              inner->upper()),
         inner_(std::move(inner)) {}
   std::shared_ptr<const CollocationDefects<Model>> inner_;
 };
 
-std::string block(const char* what, int k) { return PhaseDefects::name_of(what, k); }
 
 /// (z, z') at the last point of phase k minus at the first point of phase k + 1.
 std::shared_ptr<solvers::LinearConstraint> continuity(int k, int points) {
@@ -72,7 +64,7 @@ std::shared_ptr<solvers::LinearConstraint> continuity(int k, int points) {
   }
   for (auto& m : a) m.makeCompressed();
   return std::make_shared<solvers::LinearConstraint>(
-      block("continuity", k), std::vector<std::string>{CollocationBlocks::phase(k).states, CollocationBlocks::phase(k + 1).states},
+      phase_block("continuity", k), std::vector<std::string>{CollocationBlocks::phase(k).states, CollocationBlocks::phase(k + 1).states},
       std::move(a), Eigen::VectorXd::Zero(2), Eigen::VectorXd::Zero(2));
 }
 

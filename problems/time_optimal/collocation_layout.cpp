@@ -26,13 +26,16 @@ Eigen::VectorXd flat(const Eigen::MatrixXd& rows) {
 
 }  // namespace
 
+std::string phase_block(const std::string& what, int k) {
+  std::string name = what;
+  name += '_';
+  name += std::to_string(k);
+  return name;
+}
+
 CollocationBlocks CollocationBlocks::phase(int k) {
-  CollocationBlocks b;
-  for (std::string* name : {&b.duration, &b.states, &b.inputs}) {
-    *name += '_';
-    *name += std::to_string(k);
-  }
-  return b;
+  const CollocationBlocks plain;
+  return {phase_block(plain.duration, k), phase_block(plain.states, k), phase_block(plain.inputs, k)};
 }
 
 CollocationTrajectory read_trajectory(const solvers::Problem& problem, const Eigen::VectorXd& x,

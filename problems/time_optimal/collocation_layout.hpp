@@ -15,6 +15,9 @@
 
 namespace mast::problems {
 
+/// The name of block `what` of phase k of a multi-phase problem: "what_k".
+std::string phase_block(const std::string& what, int k);
+
 struct CollocationBlocks {
   std::string duration = "duration", states = "states", inputs = "inputs";
   /// The blocks of phase k of a multi-phase problem: "duration_k", "states_k", "inputs_k".

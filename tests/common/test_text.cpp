@@ -2,6 +2,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <cstdio>
 #include <limits>
 #include <random>
 #include <stdexcept>
@@ -57,6 +58,21 @@ TEST(Text, JoinsLists) {
   EXPECT_EQ(mc::join(std::vector<int>{3, -1}), "3, -1");
   EXPECT_EQ(mc::quoted_list({"x", "y"}), "\"x\", \"y\"");
   EXPECT_EQ(mc::at_line("f.csv", 12), "f.csv:12: ");
+}
+
+// One word for the shell, whatever it holds: /bin/sh gives back the text itself.
+TEST(Text, ShellQuoteRoundTripsThroughTheShell) {
+  EXPECT_EQ(mc::shell_quote("it's"), "'it'\\''s'");
+  for (const std::string s : {"plain", "two words", "it's", "$HOME `x` \"q\" \\ ; |", ""}) {
+    const std::string cmd = "printf %s " + mc::shell_quote(s);
+    FILE* p = ::popen(cmd.c_str(), "r");
+    ASSERT_NE(p, nullptr);
+    std::string out;
+    char buf[256];
+    while (std::fgets(buf, sizeof buf, p)) out += buf;
+    EXPECT_EQ(::pclose(p), 0);
+    EXPECT_EQ(out, s);
+  }
 }
 
 TEST(CsvFields, LinesAreNumberedAndCarriageReturnsDropped) {
