@@ -6,6 +6,7 @@ packages=(
   build-essential cmake pkg-config git ca-certificates
   coinor-libipopt-dev      # Ipopt 3.11: interior-point NLP solver (found through pkg-config)
   libnlopt-cxx-dev         # NLopt: SLSQP/MMA, COBYLA/BOBYQA, global methods
+  libceres-dev             # Ceres Solver 2.1: Levenberg-Marquardt and dogleg least squares for identification
   libsdp-dev               # CSDP: interior-point SDP solver for the dwell-time and Lyapunov LMIs
   libeigen3-dev            # dense/sparse linear algebra and AutoDiffScalar
   libcgal-dev              # exact 2-D geometry for visibility cones

@@ -1,8 +1,14 @@
-# The NLP core, its back-ends (Ipopt, NLopt and CSDP stay private to this library: no public
-# header includes them, and consumers need none of them) and closed forms.
+# The NLP core, the least-squares layer, their back-ends (Ipopt, NLopt, Ceres and CSDP stay
+# private to this library: no public header includes them, and consumers need none of them) and
+# closed forms.
 file(GLOB_RECURSE MAST_SOLVERS_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cpp)
 mast_add_library(mast_solvers solvers ${MAST_SOLVERS_SOURCES})
 target_link_libraries(mast_solvers PUBLIC mast_common Eigen3::Eigen PRIVATE PkgConfig::IPOPT NLopt::nlopt)
+
+# Ceres Solver (Debian libceres-dev 2.1): the Levenberg-Marquardt and dogleg back-ends of
+# solvers/least_squares/. Its CMake package brings glog, gflags and SuiteSparse.
+find_package(Ceres 2.1 REQUIRED)
+target_link_libraries(mast_solvers PRIVATE Ceres::ceres)
 
 # CSDP (Debian libsdp-dev) solves the LMIs of solvers/sdp/. It ships neither a CMake package nor a
 # pkg-config file, so header and library are found by hand; it calls LAPACK and BLAS. (Its static

@@ -118,10 +118,12 @@ class LeastSquaresProblem {
   /// The same problem seen by the NLP layer: one variable block "scaled_parameters" (x = scale
   /// .* z), one cost term "half_sum_of_squares" with the exact gradient and the Gauss-Newton
   /// Hessian model J^T diag(rho') J (so Ipopt runs Gauss-Newton steps). Used by the Ipopt and
-  /// NLopt back-ends and by the derivative checker.
+  /// NLopt back-ends and by the derivative checker. The NLP refers to this problem, which must
+  /// outlive it.
   Problem to_nlp(const Eigen::VectorXd& scale) const;
 
  private:
+  std::size_t block_index(std::string_view name) const;  // throws for an unknown name
   std::vector<ParameterBlock> parameters_;
   std::vector<Residuals> residuals_;
   Eigen::VectorXd offset_;
