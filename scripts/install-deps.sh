@@ -28,3 +28,11 @@ if [ "$(id -u)" -ne 0 ]; then SUDO="sudo"; fi
 export DEBIAN_FRONTEND=noninteractive
 $SUDO apt-get update -qq
 $SUDO apt-get install -y -qq --no-install-recommends "${packages[@]}"
+# libceres-dev depends on ATLAS, whose BLAS and LAPACK take over the system's alternatives at a
+# higher priority than the reference ones. Ipopt's MUMPS and CSDP call BLAS and LAPACK, so the
+# switch changes their round-off and, on borderline solves, their iteration counts and results.
+# mast's results and tests are pinned with the reference BLAS and LAPACK: select them.
+arch="$(dpkg-architecture -qDEB_HOST_MULTIARCH 2>/dev/null || echo x86_64-linux-gnu)"
+for lib in blas lapack; do
+  $SUDO update-alternatives --quiet --set "lib${lib}.so.3-${arch}" "/usr/lib/${arch}/${lib}/lib${lib}.so.3"
+done

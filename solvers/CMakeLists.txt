@@ -3,12 +3,13 @@
 # closed forms.
 file(GLOB_RECURSE MAST_SOLVERS_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cpp)
 mast_add_library(mast_solvers solvers ${MAST_SOLVERS_SOURCES})
+# The BLAS first among the libraries this one needs, so that it comes before every other BLAS in
+# the loader's search order: Debian's Ceres (below) links ATLAS's libf77blas, which defines the
+# BLAS symbols too, and Ipopt's MUMPS and CSDP must keep calling the reference BLAS that mast's
+# results are pinned with (scripts/install-deps.sh selects it for libblas.so.3).
+target_link_libraries(mast_solvers PRIVATE "-Wl,--push-state,--no-as-needed" "-l:libblas.so.3" "-Wl,--pop-state")
 target_link_libraries(mast_solvers PUBLIC mast_common Eigen3::Eigen PRIVATE PkgConfig::IPOPT NLopt::nlopt)
 
-# Ceres Solver (Debian libceres-dev 2.1): the Levenberg-Marquardt and dogleg back-ends of
-# solvers/least_squares/. Its CMake package brings glog, gflags and SuiteSparse.
-find_package(Ceres 2.1 REQUIRED)
-target_link_libraries(mast_solvers PRIVATE Ceres::ceres)
 
 # CSDP (Debian libsdp-dev) solves the LMIs of solvers/sdp/. It ships neither a CMake package nor a
 # pkg-config file, so header and library are found by hand; it calls LAPACK and BLAS. (Its static
@@ -25,6 +26,12 @@ if(NOT CSDP_INCLUDE_DIR OR NOT CSDP_LIBRARY OR NOT LAPACK_FOUND)
 endif()
 target_include_directories(mast_solvers PRIVATE ${CSDP_INCLUDE_DIR})
 target_link_libraries(mast_solvers PRIVATE ${CSDP_LIBRARY} LAPACK::LAPACK ${CMAKE_DL_LIBS})
+
+# Ceres Solver (Debian libceres-dev 2.1): the Levenberg-Marquardt and dogleg back-ends of
+# solvers/least_squares/. Its CMake package brings glog, gflags, SuiteSparse and ATLAS (see the
+# BLAS above); it is linked statically, so consumers of mast need none of them.
+find_package(Ceres 2.1 REQUIRED)
+target_link_libraries(mast_solvers PRIVATE Ceres::ceres)
 
 # CSDP's headers carry no version, so provenance records the version of the Debian package that
 # owns the header found (dpkg-query at configure time; "unknown" for a CSDP built by hand or a

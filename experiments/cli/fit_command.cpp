@@ -23,6 +23,14 @@ problems::KThetaAxisData axis_data(const fitting::FlightLog& log, char axis) {
   return d;
 }
 
+// Each parameter's uncertainty flag (solvers/least_squares/uncertainty.hpp), by name.
+nlohmann::json flags(const fitting::KThetaEstimate& e) {
+  static constexpr const char* names[] = {"k_theta", "lag", "initial_position", "initial_velocity"};
+  nlohmann::json out = nlohmann::json::object();
+  for (std::size_t j = 0; j < e.uncertainty.flags.size(); ++j) out[names[j]] = solvers::to_string(e.uncertainty.flags[j]);
+  return out;
+}
+
 nlohmann::json to_json(char axis, const fitting::KThetaEstimate& e) {
   constexpr double per_degree = std::numbers::pi / 180;
   return {{"axis", std::string(1, axis)},
@@ -34,8 +42,12 @@ nlohmann::json to_json(char axis, const fitting::KThetaEstimate& e) {
           {"lag_s", e.lag},
           {"lag_stderr_s", e.lag_stderr},
           {"rows", e.rows},
+          {"flags", flags(e)},
           {"status", std::string(solvers::to_string(e.solve.status))},
-          {"solver_message", e.solve.message}};
+          {"solver", e.solve.solver},
+          {"residual_evaluations", e.solve.residual_evaluations},
+          {"solver_message", e.solve.solver_message},
+          {"message", e.solve.message}};
 }
 
 }  // namespace
@@ -47,7 +59,8 @@ CLI::App* add_fit_command(CLI::App& app, FitArgs& args) {
   kt->add_option("--log", args.log, "Flight log CSV (s, m, m, rad, rad)")->required();
   kt->add_option("--axis", args.axis, "x (from pitch_cmd) or y (from roll_cmd); default both")
       ->check(CLI::IsMember({"x", "y"}));
-  kt->add_option("--solver", args.solver, "NLP back-end (default ipopt)");
+  kt->add_option("--solver", args.solver, "Least-squares back-end: ceres (default), ceres-dogleg, ipopt or nlopt-...")
+      ->check(CLI::IsMember(solvers::least_squares_solver_names()));
   kt->add_flag("--json", args.json, "Print one JSON object");
   fit->require_subcommand(1);
   return kt;
@@ -82,7 +95,10 @@ int run_fit_command(const FitArgs& args) {
       std::cout << "axis " << axis << ": k_theta = " << e.k_theta << " +- " << e.k_theta_stderr
                 << " m/s^2 per rad (" << j["k_theta_per_degree"].get<double>() << " per degree), "
                 << "rmse = " << e.rmse << " m, lag = " << e.lag << " s, " << e.rows << " rows, "
-                << j["status"].get<std::string>() << "\n";
+                << j["status"].get<std::string>();
+      for (const auto& [name, flag] : j["flags"].items())
+        if (flag != "none") std::cout << ", " << name << ": " << flag.get<std::string>();
+      std::cout << "\n";
     }
   }
   if (args.json) {

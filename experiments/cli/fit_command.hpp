@@ -11,7 +11,7 @@ namespace mast::experiments {
 struct FitArgs {
   std::string log;
   std::string axis;  // "x", "y" or empty for both
-  std::string solver = "ipopt";
+  std::string solver = "ceres";
   bool json = false;
 };
 

@@ -6,6 +6,7 @@
 #include "mast/experiments/results/output_directory.hpp"
 #include "mast/experiments/results/provenance.hpp"
 #include "mast/experiments/traffic_fit/traffic_fit_kinds.hpp"
+#include "mast/solvers/least_squares/least_squares_solver.hpp"
 
 namespace mast::experiments {
 
@@ -16,6 +17,9 @@ CLI::App* add_fit_traffic_command(CLI::App& fit, FitTrafficArgs& args) {
   t->add_option("--config", args.config, "traffic_fit config (TOML): windows, parameters, solver")->required();
   t->add_option("--format", args.format, "How to read FILE (default: the config's [data] format)")
       ->check(CLI::IsMember({"csv", "fcdata", "songdo"}));
+  t->add_option("--solver", args.solver, "Least-squares back-end, replacing the config's [fit] solver: ceres, "
+                                         "ceres-dogleg, ipopt or nlopt-...")
+      ->check(CLI::IsMember(solvers::least_squares_solver_names()));
   t->add_flag("--json", args.json, "Print one JSON object");
   return t;
 }
@@ -23,7 +27,7 @@ CLI::App* add_fit_traffic_command(CLI::App& fit, FitTrafficArgs& args) {
 int run_fit_traffic_command(const FitTrafficArgs& args) {
   nlohmann::json inputs;
   DataFileLog data_files;  // the trajectory file the config (or --data) names
-  const ExperimentResult r = run_traffic_fit(args.config, args.data, args.format, &inputs);
+  const ExperimentResult r = run_traffic_fit(args.config, args.data, args.format, &inputs, args.solver);
   const auto& o = r.outputs;
   if (args.json) {
     nlohmann::json out = o;
@@ -43,7 +47,15 @@ int run_fit_traffic_command(const FitTrafficArgs& args) {
     const auto& e = it.value();
     std::cout << "  " << std::left << std::setw(16) << it.key() << " = " << e["value"].get<double>() << " +- "
               << (e["stderr"].is_null() ? std::string("n/a") : std::to_string(e["stderr"].get<double>())) << " "
-              << e["unit"].get<std::string>() << (e["at_bound"].get<bool>() ? "  (at a bound)" : "") << "\n";
+              << e["unit"].get<std::string>();
+    if (e["flag"] != "none") std::cout << "  (" << e["flag"].get<std::string>() << ")";
+    std::cout << "\n";
+  }
+  if (o.contains("idm")) {
+    std::cout << "IDM baseline: " << o["idm"]["status"].get<std::string>();
+    for (const auto& [name, flag] : o["idm"]["flags"].items())
+      if (flag != "none") std::cout << ", " << name << ": " << flag.get<std::string>();
+    std::cout << "\n";
   }
   for (const auto& w : o["windows"]) {
     std::cout << w["role"].get<std::string>() << " '" << w["name"].get<std::string>() << "': RMS X/Y (m) model "

@@ -1,5 +1,6 @@
 #pragma once
-// `mast fit traffic --data FILE --config FIT.toml [--format csv|fcdata|songdo] [--json]`: identifies the lane-less model's
+// `mast fit traffic --data FILE --config FIT.toml [--format csv|fcdata|songdo] [--solver NAME] [--json]`:
+// identifies the lane-less model's
 // parameters from trajectories (docs/trajectory_schema.md; FILE is read in --format, default
 // the config's [data] format) with the traffic_fit config FIT.toml (docs/traffic_identification.md), and
 // prints the estimates with standard errors, the calibration and validation errors, and those
@@ -10,7 +11,7 @@
 namespace mast::experiments {
 
 struct FitTrafficArgs {
-  std::string data, config, format;
+  std::string data, config, format, solver;
   bool json = false;
 };
 

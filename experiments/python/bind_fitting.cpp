@@ -47,6 +47,9 @@ py::dict k_theta(const py::handle& t, const py::handle& position, const py::hand
   out["stderrs"] = to_numpy(e.stderrs);
   out["parameter_names"] = std::vector<std::string>{"k_theta", "lag", "initial_position", "initial_velocity"};
   out["correlation"] = to_numpy(e.correlation);
+  std::vector<std::string> flags;
+  for (const solvers::ParameterFlag f : e.uncertainty.flags) flags.emplace_back(solvers::to_string(f));
+  out["flags"] = flags;  // per parameter: none, at_bound, null_direction, relative_stderr
   return out;
 }
 
@@ -122,7 +125,7 @@ py::dict read(const std::filesystem::path& path, const std::string& format, cons
 
 void bind_fitting(py::module_& m) {
   m.def("fit_k_theta", &k_theta, py::arg("t_s"), py::arg("position_m"), py::arg("command_rad"),
-        py::kw_only(), py::arg("solver") = "ipopt",
+        py::kw_only(), py::arg("solver") = "ceres",
         R"(k_theta (m/s^2 per rad) and the attitude lag (s) of one axis from a flight log: times t_s,
 measured positions position_m (NaN where a row has no fix) and the attitude command command_rad in
 force from each row to the next (the x axis with the pitch command, y with roll). Returns the

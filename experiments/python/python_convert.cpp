@@ -47,6 +47,23 @@ py::dict result_dict(const solvers::Result& r) {
   return d;
 }
 
+py::dict result_dict(const solvers::LeastSquaresResult& r) {
+  py::dict d;
+  d["status"] = std::string(solvers::to_string(r.status));
+  d["success"] = r.success();
+  d["solver"] = r.solver;
+  d["solver_code"] = r.solver_code;
+  d["solver_message"] = r.solver_message;
+  d["message"] = r.message;
+  d["x"] = to_numpy(r.x);
+  d["cost"] = r.cost;
+  d["iterations"] = r.iterations;
+  d["residual_evaluations"] = r.residual_evaluations;
+  d["jacobian_evaluations"] = r.jacobian_evaluations;
+  d["wall_time_s"] = r.wall_time_s;
+  return d;
+}
+
 py::dict profile_dict(const solvers::TransferProfile& p) {
   py::dict out;
   out["duration_s"] = p.duration;

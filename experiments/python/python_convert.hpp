@@ -11,6 +11,7 @@
 
 #include "mast/common/csv_table.hpp"
 #include "mast/solvers/closed_form/time_optimal_transfer.hpp"
+#include "mast/solvers/least_squares/least_squares_solver.hpp"
 #include "mast/solvers/nlp/result.hpp"
 
 namespace mast::experiments::python {
@@ -22,6 +23,7 @@ pybind11::array_t<double> to_numpy(const Eigen::MatrixXd& m);
 /// Keys status, success, solver, solver_code, solver_message, message, x, f, max_violation,
 /// worst_constraint, iterations, evaluations, wall_time_s.
 pybind11::dict result_dict(const solvers::Result& r);
+pybind11::dict result_dict(const solvers::LeastSquaresResult& r);
 
 /// duration_s, switch_time_s, first_sign, first_arc_s, second_arc_s, peak_velocity_mps.
 pybind11::dict profile_dict(const solvers::TransferProfile& p);

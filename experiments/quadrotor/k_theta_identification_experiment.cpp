@@ -7,6 +7,7 @@
 #include "mast/dynamics/quadrotor/quadrotor_parameters.hpp"
 #include "mast/fitting/k_theta/fit_k_theta.hpp"
 #include "mast/fitting/k_theta/simulated_flight_log.hpp"
+#include "mast/solvers/least_squares/least_squares_solver.hpp"
 
 namespace mast::experiments {
 namespace {
@@ -16,7 +17,7 @@ constexpr double kDegree = std::numbers::pi / 180.0;
 struct Setup {
   fitting::SimulatedLogSpec spec;
   int seeds = 10;
-  std::string solver = "ipopt";
+  std::string solver = "ceres";
 };
 
 class KThetaIdentification : public Experiment {
@@ -116,7 +117,7 @@ std::unique_ptr<Experiment> parse(const ConfigTable& root) {
   s.spec.waypoint_dwell_s = log.number("waypoint_dwell_s", Range{0.0, 600.0, false, true});
   s.spec.angle_limit_rad = log.number("angle_limit_deg", Range{0.0, 45.0, false, true}) * kDegree;
   s.seeds = static_cast<int>(log.integer_or("seeds", 10, Range::between(1, 1000)));
-  if (auto fit = root.optional_table("fit")) s.solver = fit->string_or("solver", "ipopt");
+  if (auto fit = root.optional_table("fit")) s.solver = fit->choice_or("solver", "ceres", solvers::least_squares_solver_names());
   return std::make_unique<KThetaIdentification>(s);
 }
 

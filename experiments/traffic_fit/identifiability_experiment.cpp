@@ -2,9 +2,12 @@
 // parameters ([road], [cones], [model], [simulation], [[vehicles]] as traffic_lane_less), the
 // thesis's camera noise added (8.3.2: 2 m across, 2.4 m along the road) with a new seed per
 // run, the parameters estimated with fitted initial states, and the 2-sigma intervals scored
-// against the truth. Extra table:
+// against the truth: Gauss-Newton (estimate +- 2 stderr), or profile-likelihood (z = 2, the
+// other entries re-optimised; solvers/least_squares/uncertainty.hpp) for the parameters named in
+// `profile`, whose Gauss-Newton intervals the nonlinearity of the model makes too short.
+// Extra table:
 //   [study]  seeds (runs), noise_x_m, noise_y_m, parameters (names), solver,
-//            fit_initial_state (default true)
+//            fit_initial_state (default true), profile (names among parameters; default none)
 //   [start]  start values as in traffic_fit (omit: the truth scaled by 1.25)
 #include <cmath>
 #include <iomanip>
@@ -16,6 +19,7 @@
 #include "mast/experiments/results/progress.hpp"
 #include "mast/fitting/traffic/fit_lane_less.hpp"
 #include "mast/fitting/traffic/synthetic_traffic.hpp"
+#include "mast/solvers/least_squares/least_squares_solver.hpp"
 
 namespace mast::experiments {
 namespace {
@@ -26,7 +30,8 @@ struct Study {
   fitting::SyntheticOptions noise;
   int seeds = 50;
   std::uint64_t first_seed = 1;
-  std::string solver = "ipopt";
+  std::string solver = "ceres";
+  std::vector<bool> profile;  // per free parameter: profile-likelihood interval
   nlohmann::json inputs;
 };
 
@@ -46,12 +51,13 @@ class IdentifiabilityExperiment : public Experiment {
     Eigen::VectorXd truth(nf);
     for (Eigen::Index q = 0; q < nf; ++q) truth(q) = all_truth(static_cast<int>(free[static_cast<std::size_t>(q)]));
 
-    common::CsvTable table({"seed", "parameter", "truth", "estimate", "stderr", "inside_2sigma", "status"},
-                           {"parameter", "status"});
+    common::CsvTable table({"seed", "parameter", "truth", "estimate", "stderr", "lower", "upper", "interval",
+                            "inside_2sigma", "status"},
+                           {"parameter", "interval", "status"});
     Eigen::VectorXd inside = Eigen::VectorXd::Zero(nf), sum_err = Eigen::VectorXd::Zero(nf),
                     sum_se = Eigen::VectorXd::Zero(nf), sum_sq = Eigen::VectorXd::Zero(nf);
     int solved = 0, failed = 0;
-    long evaluations = 0;
+    long evaluations = 0, profile_solves = 0;
     fitting::LaneLessFitOptions fo;
     fo.solver = s_.solver;
     Progress progress = Progress::on_stderr(static_cast<std::size_t>(s_.seeds), "identifiability fits");
@@ -63,14 +69,29 @@ class IdentifiabilityExperiment : public Experiment {
                                                "seed " + std::to_string(noise.seed));
       const auto e = fitting::fit_lane_less({syn.c}, s_.setup, fo);
       evaluations += e.evaluations;
-      const bool ok = e.success() && e.stderrs.allFinite();
+      bool ok = e.success() && e.stderrs.allFinite();
+      std::vector<double> lower(static_cast<std::size_t>(nf)), upper(static_cast<std::size_t>(nf));
+      for (Eigen::Index q = 0; ok && q < nf; ++q) {
+        const double est = e.estimate(q), se = e.stderrs(q);
+        lower[static_cast<std::size_t>(q)] = est - 2 * se, upper[static_cast<std::size_t>(q)] = est + 2 * se;
+        if (!s_.profile[static_cast<std::size_t>(q)]) continue;
+        solvers::ProfileOptions po;
+        po.z = 2;
+        const solvers::ProfileInterval pi = fitting::lane_less_profile({syn.c}, s_.setup, e, static_cast<int>(q), fo, po);
+        profile_solves += pi.solves;
+        ok = ok && pi.success;
+        lower[static_cast<std::size_t>(q)] = pi.lower, upper[static_cast<std::size_t>(q)] = pi.upper;
+      }
       ok ? ++solved : ++failed;
       for (Eigen::Index q = 0; q < nf; ++q) {
         const double est = e.estimate(q), se = e.stderrs(q);
-        const bool in = ok && std::abs(est - truth(q)) <= 2 * se;
+        const double lo = lower[static_cast<std::size_t>(q)], hi = upper[static_cast<std::size_t>(q)];
+        const bool in = ok && lo <= truth(q) && truth(q) <= hi;
         table.add_cells({static_cast<double>(noise.seed),
                          std::string(problems::kTrafficParameterNames[static_cast<std::size_t>(free[static_cast<std::size_t>(q)])]),
-                         truth(q), est, se, in ? 1.0 : 0.0, std::string(ok ? "ok" : "failed")});
+                         truth(q), est, se, ok ? lo : std::nan(""), ok ? hi : std::nan(""),
+                         std::string(s_.profile[static_cast<std::size_t>(q)] ? "profile" : "gauss_newton"),
+                         in ? 1.0 : 0.0, std::string(ok ? "ok" : "failed")});
         if (!ok) continue;
         inside(q) += in ? 1 : 0;
         sum_err(q) += est - truth(q);
@@ -91,7 +112,8 @@ class IdentifiabilityExperiment : public Experiment {
       per[problems::kTrafficParameterNames[i]] = {
           {"truth", truth(q)}, {"coverage_2sigma", inside(q) / n}, {"bias", bias}, {"mean_stderr", mean_se},
           {"bias_over_stderr", mean_se > 0 ? bias / mean_se : std::nan("")},
-          {"rmse", std::sqrt(sum_sq(q) / n)}, {"unit", problems::kTrafficParameterUnits[i]}};
+          {"rmse", std::sqrt(sum_sq(q) / n)}, {"unit", problems::kTrafficParameterUnits[i]},
+          {"interval", s_.profile[static_cast<std::size_t>(q)] ? "profile" : "gauss_newton"}};
     }
     const double coverage = solved > 0 ? all_inside / (static_cast<double>(solved) * static_cast<double>(nf)) : 0.0;
     out["parameters"] = per;
@@ -101,6 +123,7 @@ class IdentifiabilityExperiment : public Experiment {
     out["solved"] = solved;
     out["failed"] = failed;
     out["evaluations"] = evaluations;
+    out["profile_solves"] = profile_solves;
     std::ostringstream md;
     md << "# Identifiability: " << s_.seeds << " seeds, noise " << s_.noise.noise_x << " m across, "
        << s_.noise.noise_y << " m along\n\n| parameter | truth | coverage of 2 sigma | bias | mean stderr | bias / stderr | RMSE |\n"
@@ -108,8 +131,8 @@ class IdentifiabilityExperiment : public Experiment {
     for (auto it = per.begin(); it != per.end(); ++it) {
       const auto& j = it.value();
       char line[256];
-      std::snprintf(line, sizeof line, "| %s | %.4g | %.3f | %.3g | %.3g | %.3f | %.3g |\n", it.key().c_str(),
-                    j["truth"].get<double>(), j["coverage_2sigma"].get<double>(), j["bias"].get<double>(),
+      std::snprintf(line, sizeof line, "| %s | %s | %.4g | %.3f | %.3g | %.3g | %.3f | %.3g |\n", it.key().c_str(),
+                    j["interval"].get<std::string>() == "profile" ? "profile" : "Gauss-Newton", j["truth"].get<double>(), j["coverage_2sigma"].get<double>(), j["bias"].get<double>(),
                     j["mean_stderr"].get<double>(), j["bias_over_stderr"].get<double>(), j["rmse"].get<double>());
       md << line;
     }
@@ -134,9 +157,17 @@ std::unique_ptr<Experiment> parse(const ConfigTable& root) {
   s.first_seed = static_cast<std::uint64_t>(study.integer_or("first_seed", 1, Range::non_negative()));
   s.noise.noise_x = study.number_or("noise_x_m", 2.0, Range::non_negative());
   s.noise.noise_y = study.number_or("noise_y_m", 2.4, Range::non_negative());
-  s.solver = study.string_or("solver", "ipopt");
+  s.solver = study.choice_or("solver", "ceres", solvers::least_squares_solver_names());
   s.setup.free = traffic_fit::read_free_parameters(study);
   s.setup.fit_initial_state = study.boolean_or("fit_initial_state", true);
+  s.profile.assign(s.setup.free.size(), false);
+  const std::vector<std::string> profile = study.has("profile") ? study.strings("profile") : std::vector<std::string>{};
+  for (const std::string& name : profile) {
+    bool found = false;
+    for (std::size_t q = 0; q < s.setup.free.size(); ++q)
+      if (problems::kTrafficParameterNames[static_cast<std::size_t>(s.setup.free[q])] == name) s.profile[q] = found = true;
+    if (!found) study.fail("profile", "names '" + name + "', which is not among the estimated parameters");
+  }
   if (s.setup.free.empty()) study.fail("parameters", "is empty: nothing to estimate");
   if (const auto start = root.optional_table("start")) {
     s.setup.fixed = traffic_fit::read_parameter_values(start);
@@ -161,7 +192,7 @@ std::unique_ptr<Experiment> parse(const ConfigTable& root) {
   for (auto p : s.setup.free) names.push_back(problems::kTrafficParameterNames[static_cast<std::size_t>(p)]);
   s.inputs["study"] = {{"seeds", s.seeds}, {"first_seed", s.first_seed}, {"noise_x_m", s.noise.noise_x},
                        {"noise_y_m", s.noise.noise_y}, {"parameters", names}, {"solver", s.solver},
-                       {"fit_initial_state", s.setup.fit_initial_state}};
+                       {"fit_initial_state", s.setup.fit_initial_state}, {"profile", profile}};
   return std::make_unique<IdentifiabilityExperiment>(std::move(s));
 }
 

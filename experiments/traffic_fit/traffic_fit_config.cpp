@@ -8,7 +8,7 @@
 #include "mast/experiments/results/provenance.hpp"
 #include "mast/fitting/traffic_data/fcdata_reader.hpp"
 #include "mast/fitting/traffic_data/songdo_reader.hpp"
-#include "mast/solvers/nlp/solver.hpp"
+#include "mast/solvers/least_squares/least_squares_solver.hpp"
 #include "mast/common/text.hpp"
 
 namespace mast::experiments::traffic_fit {
@@ -142,15 +142,11 @@ TrafficFitConfig read_traffic_fit_config(const ConfigTable& root, const std::str
 
   const ConfigTable fit = root.table("fit");
   c.setup.free = read_free_parameters(fit);
-  c.solver = fit.string_or("solver", "ipopt");
-  c.compare_solver = fit.string_or("compare_solver", "nlopt-bobyqa");
-  for (const auto& [key, name] : {std::pair{"solver", c.solver}, std::pair{"compare_solver", c.compare_solver}}) {
-    if (name.empty() && std::string(key) == "compare_solver") continue;
-    const auto known = solvers::solver_names();
-    if (std::find(known.begin(), known.end(), name) == known.end()) {
-      fit.fail(key, "is not a solver (known: " + common::join(known) + ")");
-    }
-  }
+  const std::vector<std::string> known = solvers::least_squares_solver_names();
+  c.solver = fit.choice_or("solver", "ceres", known);
+  std::vector<std::string> compare = known;
+  compare.emplace_back();  // "" for none
+  c.compare_solver = fit.choice_or("compare_solver", "nlopt-bobyqa", compare);
   c.starts = static_cast<int>(fit.integer_or("starts", 1, Range::between(1, 1000)));
   c.seed = static_cast<std::uint64_t>(fit.integer_or("seed", 1, Range::non_negative()));
   c.setup.fit_initial_state = fit.boolean_or("fit_initial_state", false);

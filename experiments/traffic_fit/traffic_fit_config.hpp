@@ -10,7 +10,7 @@
 //               modelled = [data ids] (omit: every vehicle not replayed), only = [data ids]
 //               (omit: every vehicle observed throughout the window takes part)
 //   [fit]       parameters = names of problems::kTrafficParameterNames, solver (default
-//               "ipopt"), compare_solver (a derivative-free method run side by side, "" for
+//               "ceres"; any solvers::least_squares_solver_names()), compare_solver (a derivative-free method run side by side, "" for
 //               none; default "nlopt-bobyqa"), starts (default 1), seed, fit_initial_state
 //               (default false), idm (IDM baseline, default true)
 //   [start]     k_x, b_x (1/s^2, 1/s), k_y, b_y, g_y_m, k_tilde_s, m_per_s, weight_exponent,
@@ -33,7 +33,7 @@ struct TrafficFitConfig {
   std::string format;
   std::vector<fitting::WindowCase> calibration, validation;
   problems::IdentificationSetup setup;
-  std::string solver = "ipopt", compare_solver = "nlopt-bobyqa";
+  std::string solver = "ceres", compare_solver = "nlopt-bobyqa";
   int starts = 1;
   std::uint64_t seed = 1;
   bool idm = true;

@@ -122,11 +122,12 @@ class TrafficFitExperiment : public Experiment {
     for (std::size_t q = 0; q < e.free.size(); ++q) {
       const auto i = static_cast<std::size_t>(e.free[q]);
       const double v = e.estimate(static_cast<Eigen::Index>(q));
-      const double tol = 1e-6 * std::max(1.0, c_.setup.upper[i] - c_.setup.lower[i]);
+      const solvers::ParameterFlag flag = e.flags[q];
       est[problems::kTrafficParameterNames[i]] = {
           {"value", v},
           // On a bound the optimum is not stationary: the standard error means little there.
-          {"at_bound", v <= c_.setup.lower[i] + tol || v >= c_.setup.upper[i] - tol},
+          {"at_bound", flag == solvers::ParameterFlag::at_bound},
+          {"flag", solvers::to_string(flag)},
           {"stderr", number_or_null(e.stderrs(static_cast<Eigen::Index>(q)))},
           {"unit", problems::kTrafficParameterUnits[i]}};
     }
@@ -160,7 +161,7 @@ class TrafficFitExperiment : public Experiment {
         dest[problems::kTrafficParameterNames[static_cast<std::size_t>(d.free[q])]] = d.estimate(static_cast<Eigen::Index>(q));
       out["compare_solver"] = {{"solver", c_.compare_solver}, {"status", std::string(solvers::to_string(d.solve.status))},
                                {"evaluations", d.evaluations}, {"estimate", dest},
-                               {"cost", d.solve.f}, {"cost_main", e.solve.f}};
+                               {"cost", d.solve.cost}, {"cost_main", e.solve.cost}};
     }
 
     // IDM on the calibration windows' followers, calibrated the same way.
@@ -174,12 +175,17 @@ class TrafficFitExperiment : public Experiment {
       io.solver = c_.solver;
       idm = fitting::calibrate_idm(followers, io);
       idm_ok = idm.success();
+      auto idm_flag = [&](int j) {
+        return idm.uncertainty.flags.empty() ? "none" : solvers::to_string(idm.uncertainty.flags[static_cast<std::size_t>(j)]);
+      };
       out["idm"] = {{"status", std::string(solvers::to_string(idm.solve.status))},
                     {"v0_mps", idm.parameters.v0}, {"T_s", idm.parameters.T}, {"s0_m", idm.parameters.s0},
                     {"a_mps2", idm.parameters.a}, {"b_mps2", idm.parameters.b},
                     {"stderr", {{"v0_mps", number_or_null(idm.stderrs(0))}, {"T_s", number_or_null(idm.stderrs(1))},
                                 {"s0_m", number_or_null(idm.stderrs(2))}, {"a_mps2", number_or_null(idm.stderrs(3))},
                                 {"b_mps2", number_or_null(idm.stderrs(4))}}},
+                    {"flags", {{"v0_mps", idm_flag(0)}, {"T_s", idm_flag(1)}, {"s0_m", idm_flag(2)},
+                               {"a_mps2", idm_flag(3)}, {"b_mps2", idm_flag(4)}}},
                     {"evaluations", idm.total_evaluations}};
     }
 
@@ -335,12 +341,17 @@ ExperimentKind traffic_fit_kind() {
 }
 
 ExperimentResult run_traffic_fit(const std::filesystem::path& config, const std::string& data,
-                                 const std::string& format, nlohmann::json* inputs) {
+                                 const std::string& format, nlohmann::json* inputs,
+                                 const std::string& solver) {
   const ConfigTable root = ConfigTable::load(config);
   const std::string kind = root.table("experiment").string("kind");
   if (kind != "traffic_fit")
     throw InputError(config.string() + ": experiment.kind = '" + kind + "', mast fit traffic needs 'traffic_fit'");
-  const auto c = tf::read_traffic_fit_config(root, data, format);
+  auto c = tf::read_traffic_fit_config(root, data, format);
+  if (!solver.empty()) {
+    solvers::check_least_squares_solver(solver);
+    c.solver = solver;
+  }
   if (inputs != nullptr) *inputs = c.inputs();
   return TrafficFitExperiment(c).run();
 }

@@ -20,7 +20,9 @@ ExperimentKind traffic_identifiability_kind();
 /// `mast fit traffic`: the traffic_fit config at `config` with its [data] file replaced by
 /// `data` (empty keeps the config's), read as `format` (empty: the config's). Returns the run's result
 /// (outputs as in summary.json). Throws InputError for bad configs or data.
+/// `solver`, when not empty, replaces the config's [fit] solver (and the IDM baseline's).
 ExperimentResult run_traffic_fit(const std::filesystem::path& config, const std::string& data,
-                                 const std::string& format = {}, nlohmann::json* inputs = nullptr);
+                                 const std::string& format = {}, nlohmann::json* inputs = nullptr,
+                                 const std::string& solver = {});
 
 }  // namespace mast::experiments

@@ -1,15 +1,11 @@
 #include "mast/fitting/traffic/fit_lane_less.hpp"
 
-#include <Eigen/Cholesky>
-#include <Eigen/LU>
-#include <Eigen/SVD>
 #include <algorithm>
 #include <cmath>
 #include <random>
 #include <sstream>
 #include <stdexcept>
 
-#include "mast/solvers/nlp/autodiff.hpp"
 #include "mast/common/text.hpp"
 
 namespace mast::fitting {
@@ -253,14 +249,16 @@ LaneLessEstimate fit_lane_less(const std::vector<IdentificationCase>& cases,
                                const problems::IdentificationSetup& setup,
                                const LaneLessFitOptions& options) {
   if (options.starts < 1) throw std::invalid_argument("fit: starts must be >= 1");
+  solvers::check_least_squares_solver(options.solver);
   const Eigen::VectorXd theta0 = problems::theta_start(cases, setup);
   const int n = static_cast<int>(theta0.size());
   const int nf = static_cast<int>(setup.free.size());
   LaneLessEstimate e;
   e.free = setup.free;
   std::mt19937_64 rng(options.seed);
-  const auto solver = solvers::make_solver(options.solver, options.solver_options);
-  double best = std::numeric_limits<double>::infinity();
+  solvers::LeastSquaresOptions so = options.solver_options;
+  so.solver = options.solver;
+  so.nlp.seed = options.seed;
   problems::LaneLessIdentificationProblem best_problem;
   for (int s = 0; s < options.starts; ++s) {
     if (options.on_start) options.on_start(s, options.starts);
@@ -272,18 +270,19 @@ LaneLessEstimate fit_lane_less(const std::vector<IdentificationCase>& cases,
         start(q) = u(rng);
       }
     problems::LaneLessIdentificationProblem p = problems::lane_less_identification_problem(cases, setup, start);
-    solvers::Result r = solver->solve(p.problem);
+    solvers::LeastSquaresResult r = solvers::solve_least_squares(p.problem, so);
     ++e.starts_run;
-    e.evaluations += r.evaluations;
-    const bool better = r.x.size() == n && (r.success() || !e.solve.success()) &&
-                        (r.f < best || (r.success() && !e.solve.success()));
+    e.evaluations += r.residual_evaluations;
+    // The best successful start wins; without any success, the lowest cost.
+    const bool better = r.x.size() == n && std::isfinite(r.cost) &&
+                        (e.solve.x.size() == 0 || (r.success() && !e.solve.success()) ||
+                         (r.success() == e.solve.success() && r.cost < e.solve.cost));
     if (better || e.solve.x.size() == 0) {
-      if (r.x.size() == n) best = r.f;
-      e.solve = r;
-      best_problem = p;
+      e.solve = std::move(r);
+      best_problem = std::move(p);
     }
   }
-  e.theta = e.solve.x.size() == n ? best_problem.theta(e.solve.x) : theta0;
+  e.theta = e.solve.x.size() == n ? e.solve.x : theta0;
   Eigen::VectorXd all = setup.fixed.as_vector();
   for (int q = 0; q < nf; ++q) all(static_cast<int>(setup.free[static_cast<std::size_t>(q)])) = e.theta(q);
   e.values = problems::TrafficParameterValues::from_vector(all);
@@ -291,34 +290,37 @@ LaneLessEstimate fit_lane_less(const std::vector<IdentificationCase>& cases,
   e.estimate = e.theta.head(nf);
   e.stderrs = Eigen::VectorXd::Constant(nf, std::numeric_limits<double>::quiet_NaN());
   e.correlation = Eigen::MatrixXd::Constant(nf, nf, std::numeric_limits<double>::quiet_NaN());
+  e.flags.assign(static_cast<std::size_t>(nf), solvers::ParameterFlag::none);
   if (!e.solve.success()) {
     e.message = "the solve did not succeed: no standard errors";
     return e;
   }
-  // Gauss-Newton covariance from the exact residual Jacobian.
-  Eigen::VectorXd r;
-  const Eigen::MatrixXd J = problems::identification_jacobian(cases, setup, e.theta, &r);
-  const Eigen::Index dof = r.size() - n;
-  if (dof <= 0) {
-    e.message = "as many parameters as residuals: no standard errors";
-    return e;
-  }
-  const double s2 = r.squaredNorm() / static_cast<double>(dof);
-  e.residual_scale = std::sqrt(s2);
-  // From the SVD of J (not the inverse of J^T J, which squares the condition number).
-  const Eigen::JacobiSVD<Eigen::MatrixXd> svd(J, Eigen::ComputeThinV);
-  const Eigen::VectorXd sv = svd.singularValues();
-  const double tol = sv.size() > 0 ? sv(0) * 1e-10 * static_cast<double>(std::max(J.rows(), J.cols())) : 0.0;
-  if (sv.size() == 0 || sv(sv.size() - 1) <= tol) {
-    e.message = "the residual Jacobian is rank deficient (a parameter does not influence the residuals): no standard errors";
-    return e;
-  }
-  const Eigen::MatrixXd V = svd.matrixV();
-  const Eigen::MatrixXd cov = s2 * V * sv.cwiseInverse().cwiseAbs2().asDiagonal() * V.transpose();
-  for (int a = 0; a < nf; ++a) e.stderrs(a) = std::sqrt(std::max(0.0, cov(a, a)));
-  for (int a = 0; a < nf; ++a)
-    for (int b = 0; b < nf; ++b) e.correlation(a, b) = cov(a, b) / (e.stderrs(a) * e.stderrs(b));
+  // Relative standard errors mean something for the gains, not for positions and speeds.
+  std::vector<bool> relative(static_cast<std::size_t>(n), false);
+  for (int q = 0; q < nf; ++q) relative[static_cast<std::size_t>(q)] = true;
+  e.uncertainty = solvers::gauss_newton_uncertainty(best_problem.problem, e.theta, relative, options.uncertainty);
+  e.residual_scale = e.uncertainty.residual_scale;
+  e.message = e.uncertainty.message;
+  e.stderrs = e.uncertainty.stderrs.head(nf);
+  e.correlation = e.uncertainty.correlation.topLeftCorner(nf, nf);
+  for (int q = 0; q < nf; ++q) e.flags[static_cast<std::size_t>(q)] = e.uncertainty.flags[static_cast<std::size_t>(q)];
   return e;
+}
+
+solvers::ProfileInterval lane_less_profile(const std::vector<IdentificationCase>& cases,
+                                           const problems::IdentificationSetup& setup,
+                                           const LaneLessEstimate& e, int q, const LaneLessFitOptions& options,
+                                           const solvers::ProfileOptions& profile) {
+  if (q < 0 || q >= static_cast<int>(setup.free.size()))
+    throw std::invalid_argument("profile: parameter index " + std::to_string(q) + " outside the " +
+                                std::to_string(setup.free.size()) + " free parameters");
+  if (!e.success()) throw std::invalid_argument("profile: the estimate did not succeed");
+  // The problem of the first start: the scaling the estimate was found with.
+  const problems::LaneLessIdentificationProblem p =
+      problems::lane_less_identification_problem(cases, setup, problems::theta_start(cases, setup));
+  solvers::LeastSquaresOptions so = options.solver_options;
+  so.solver = options.solver;
+  return solvers::profile_interval(p.problem, e.solve, q, so, profile);
 }
 
 }  // namespace mast::fitting

@@ -1,12 +1,13 @@
 #pragma once
 // Identification of the lane-less model from trajectories: windows cut from
 // a TrajectorySet become IdentificationCases (problems/traffic/lane_less_identification.hpp),
-// the parameters are estimated with Ipopt on exact derivatives (or any NLopt method, with
-// multiple starts), and predictions are scored with the thesis's metrics (8.4)-(8.7) and the
-// per-vehicle errors of Tables 8.2-8.3, beside the constant-velocity baseline.
+// the parameters are estimated by the least-squares layer (Ceres's Levenberg-Marquardt on exact
+// derivatives by default, Ipopt Gauss-Newton, or any NLopt method, with multiple starts), and
+// predictions are scored with the thesis's metrics (8.4)-(8.7) and the per-vehicle errors of
+// Tables 8.2-8.3, beside the constant-velocity baseline.
 //
-// Standard errors are Gauss-Newton: with J the exact Jacobian of the scaled residuals at the
-// optimum and s^2 = sum r^2 / (m - p), Cov = s^2 (J^T J)^{-1}. They assume independent errors
+// Standard errors and flags come from solvers/least_squares/uncertainty.hpp (Gauss-Newton, from
+// the SVD of the equilibrated Jacobian of the scaled residuals). They assume independent errors
 // of the stated relative scales (sigma_x, sigma_y); errors correlated in time (e.g. a shaking
 // camera that moves every vehicle of a frame together) make them optimistic.
 #include <functional>
@@ -17,8 +18,8 @@
 
 #include "mast/fitting/traffic_data/trajectory_set.hpp"
 #include "mast/problems/traffic/lane_less_identification.hpp"
-#include "mast/solvers/nlp/result.hpp"
-#include "mast/solvers/nlp/solver.hpp"
+#include "mast/solvers/least_squares/least_squares_solver.hpp"
+#include "mast/solvers/least_squares/uncertainty.hpp"
 
 namespace mast::fitting {
 
@@ -83,8 +84,10 @@ PredictionErrors prediction_errors(const problems::IdentificationCase& c, const 
 PredictionErrors constant_velocity_errors(const problems::IdentificationCase& c);
 
 struct LaneLessFitOptions {
-  std::string solver = "ipopt";   // or any name of solvers::solver_names()
-  solvers::SolverOptions solver_options;
+  std::string solver = "ceres";   // or any name of solvers::least_squares_solver_names();
+                                  // replaces solver_options.solver
+  solvers::LeastSquaresOptions solver_options;
+  solvers::UncertaintyOptions uncertainty;
   int starts = 1;                 // > 1: more starts, uniform in the bounds of the free parameters
   std::uint64_t seed = 1;
   /// Called before each start with (start index from 0, starts): for progress displays.
@@ -94,11 +97,14 @@ struct LaneLessFitOptions {
 struct LaneLessEstimate {
   problems::TrafficParameterValues values;     // all nine, the free ones estimated
   std::vector<problems::TrafficParameter> free;
-  Eigen::VectorXd estimate, stderrs;           // free parameters, in `free` order
+  Eigen::VectorXd estimate, stderrs;           // free parameters, in `free` order (stderr NaN
+                                               // at a bound, +inf along a null direction)
   Eigen::MatrixXd correlation;                 // free x free
+  std::vector<solvers::ParameterFlag> flags;   // free parameters, in `free` order
+  solvers::Uncertainty uncertainty;            // over the whole of theta
   Eigen::VectorXd theta;                       // the whole estimated vector
-  solvers::Result solve;                           // the best start's result
-  int starts_run = 0, evaluations = 0;         // all starts together
+  solvers::LeastSquaresResult solve;           // the best start's result
+  int starts_run = 0, evaluations = 0;         // all starts together (residual evaluations)
   double residual_scale = 0;                   // s of the Gauss-Newton covariance
   std::string message;                         // why standard errors are missing, if they are
   bool success() const { return solve.success(); }
@@ -109,6 +115,15 @@ struct LaneLessEstimate {
 LaneLessEstimate fit_lane_less(const std::vector<problems::IdentificationCase>& cases,
                                const problems::IdentificationSetup& setup,
                                const LaneLessFitOptions& options = {});
+
+/// Profile-likelihood interval (solvers::profile_interval) of free parameter `q` (an index into
+/// setup.free) of a successful estimate, every other entry of theta re-optimised at each point,
+/// with the fit's solver. Throws std::invalid_argument for q out of range or a failed estimate.
+solvers::ProfileInterval lane_less_profile(const std::vector<problems::IdentificationCase>& cases,
+                                           const problems::IdentificationSetup& setup,
+                                           const LaneLessEstimate& estimate, int q,
+                                           const LaneLessFitOptions& options = {},
+                                           const solvers::ProfileOptions& profile = {});
 
 /// Simulated (x, y) of a case at estimated values; with `theta` from a fit with fitted initial
 /// states, `case_index` picks that case's states (else the observed ones are used).

@@ -4,7 +4,6 @@
 #include <limits>
 #include <stdexcept>
 
-#include <Eigen/Eigenvalues>
 
 namespace mast::fitting {
 namespace {
@@ -100,6 +99,7 @@ IdmEstimate calibrate_idm(const std::vector<problems::FollowerCase>& cases, cons
   if (o.starts < 1)
     throw std::invalid_argument("IDM calibration: starts = " + std::to_string(o.starts) +
                                 " must be >= 1");
+  solvers::check_least_squares_solver(o.solver);
   problems::IdmProblemOptions po;
   po.free = o.free;
   po.start = o.start;
@@ -107,9 +107,9 @@ IdmEstimate calibrate_idm(const std::vector<problems::FollowerCase>& cases, cons
   po.objective = o.objective;
   po.simulation = o.simulation;
   problems::IdmProblem ip = problems::idm_problem(cases, po);
-  solvers::SolverOptions so = o.solver_options;
-  so.seed = o.seed;
-  const auto solver = solvers::make_solver(o.solver, so);  // throws for an unknown name
+  solvers::LeastSquaresOptions so = o.solver_options;
+  so.solver = o.solver;
+  so.nlp.seed = o.seed;
 
   IdmEstimate e;
   e.free = ip.free;
@@ -120,29 +120,23 @@ IdmEstimate calibrate_idm(const std::vector<problems::FollowerCase>& cases, cons
     Eigen::VectorXd p = o.start.vector();
     if (s > 0)
       for (int j : ip.free) p(j) = lo(j) + (hi(j) - lo(j)) * uniform01(rng);
-    ip.problem.set_initial(problems::IdmProblem::kBlock, ip.variables(p));
-    solvers::Result r = solver->solve(ip.problem);
+    ip.problem.set_initial(problems::IdmProblem::kBlock, p);
+    solvers::LeastSquaresResult r = solvers::solve_least_squares(ip.problem, so);
     ++e.starts_run;
-    e.total_evaluations += r.evaluations;
+    e.total_evaluations += r.residual_evaluations;
     if (r.success()) ++e.starts_succeeded;
     // The best successful solve wins; without any success, the first result is reported.
-    const bool better = r.success() && std::isfinite(r.f) &&
-                        (!have_best || !e.solve.success() || r.f < e.solve.f);
+    const bool better = r.success() && std::isfinite(r.cost) &&
+                        (!have_best || !e.solve.success() || r.cost < e.solve.cost);
     if (s == 0 || better) {
       e.solve = std::move(r);
       have_best = have_best || better;
     }
   }
-  ip.problem.set_initial(problems::IdmProblem::kBlock, ip.variables(o.start.vector()));
+  ip.problem.set_initial(problems::IdmProblem::kBlock, o.start.vector());
 
-  const Eigen::VectorXd x = e.solve.x.size() == static_cast<Eigen::Index>(ip.free.size())
-                                ? e.solve.x
-                                : ip.variables(o.start.vector());
-  e.values = ip.parameters(x).cwiseMax(lo).cwiseMin(hi);  // undo round-off past a bound
+  e.values = e.solve.x.size() == np ? e.solve.x : o.start.vector();
   e.parameters = problems::IdmParameters::from_vector(e.values);
-  for (int j : ip.free)
-    e.at_bound[static_cast<std::size_t>(j)] =
-        std::min(e.values(j) - lo(j), hi(j) - e.values(j)) <= 1e-6 * (hi(j) - lo(j));
 
   std::vector<Eigen::VectorXd> predictions;
   for (const problems::FollowerCase& c : cases) {
@@ -151,35 +145,19 @@ IdmEstimate calibrate_idm(const std::vector<problems::FollowerCase>& cases, cons
     predictions.push_back(pr.y);
   }
   e.errors = pooled_errors(cases, predictions);
-
-  const problems::IdmJacobian jac =
-      problems::idm_residual_jacobian(cases, e.values, ip.free, o.objective, o.simulation);
-  e.residuals = static_cast<int>(jac.residuals.size());
-  e.cost = 0.5 * jac.residuals.squaredNorm();
+  e.residuals = ip.problem.num_residuals();
+  e.cost = ip.problem.cost(e.values);
   e.stderrs = Eigen::VectorXd::Zero(np);
   e.correlation = Eigen::MatrixXd::Identity(np, np);
   if (!e.solve.success()) return e;
 
-  const auto nf = static_cast<Eigen::Index>(ip.free.size());
-  const Eigen::MatrixXd jtj = jac.jacobian.transpose() * jac.jacobian;
-  const Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd> eig(jtj);
-  const double largest = eig.eigenvalues().cwiseAbs().maxCoeff();
-  e.identifiable = eig.info() == Eigen::Success && largest > 0 &&
-                   eig.eigenvalues().minCoeff() > 1e-12 * largest;
-  if (!e.identifiable) {
-    for (int j : ip.free) e.stderrs(j) = std::numeric_limits<double>::infinity();
-    return e;
-  }
-  const double dof = static_cast<double>(e.residuals) - static_cast<double>(nf);
-  const double s2 = dof > 0 ? jac.residuals.squaredNorm() / dof : kNaN;
-  const Eigen::MatrixXd cov =
-      s2 * eig.eigenvectors() * eig.eigenvalues().cwiseInverse().asDiagonal() *
-      eig.eigenvectors().transpose();
-  for (Eigen::Index a = 0; a < nf; ++a) {
-    e.stderrs(ip.free[static_cast<std::size_t>(a)]) = std::sqrt(cov(a, a));
-    for (Eigen::Index b = 0; b < nf; ++b)
-      e.correlation(ip.free[static_cast<std::size_t>(a)], ip.free[static_cast<std::size_t>(b)]) =
-          cov(a, b) / std::sqrt(cov(a, a) * cov(b, b));
+  e.uncertainty = solvers::gauss_newton_uncertainty(ip.problem, e.values, std::vector<bool>(np, true), o.uncertainty);
+  e.stderrs = e.uncertainty.stderrs;
+  e.correlation = e.uncertainty.correlation;
+  e.identifiable = true;
+  for (int j : ip.free) {
+    e.at_bound[static_cast<std::size_t>(j)] = e.uncertainty.flags[static_cast<std::size_t>(j)] == solvers::ParameterFlag::at_bound;
+    e.identifiable = e.identifiable && e.uncertainty.identifiable(j);
   }
   return e;
 }

@@ -1,12 +1,12 @@
 #pragma once
-// Calibrates the Intelligent Driver Model to observed followers (the
-// longitudinal baseline) with the NLP of problems/traffic/idm_calibration.hpp, solved by any
-// mast back-end (Ipopt with exact AD gradients, or an NLopt method, derivative-free or global),
-// and reports the estimate the way fit_k_theta does: Gauss-Newton standard errors from the exact
-// AD residual Jacobian J at the optimum, Cov = s^2 (J^T J)^{-1}, s^2 = sum r^2 / (n - p). They
-// assume independent, equal-variance residuals; real car-following residuals are strongly
-// autocorrelated (a simulated trajectory drifts), so on real data they are optimistic, and a
-// parameter at a bound has no meaningful standard error.
+// Calibrates the Intelligent Driver Model to observed followers (the longitudinal baseline) with
+// the least-squares problem of problems/traffic/idm_calibration.hpp, solved by any back-end of
+// solvers/least_squares/ (Ceres's Levenberg-Marquardt by default, Ipopt Gauss-Newton, or an NLopt
+// method, derivative-free or global), and reports the estimate the way every mast fit does: the
+// Gauss-Newton uncertainty of solvers/least_squares/uncertainty.hpp with its flags (at_bound,
+// null_direction, relative_stderr). The standard errors assume independent, equal-variance
+// residuals; real car-following residuals are strongly autocorrelated (a simulated trajectory
+// drifts), so on real data they are optimistic.
 //
 // Error measures (every fit and baseline reports all of them):
 //   rms_position        sqrt(mean (y_sim - y_obs)^2) over rows after the first, m
@@ -23,8 +23,8 @@
 #include <vector>
 
 #include "mast/problems/traffic/idm_calibration.hpp"
-#include "mast/solvers/nlp/result.hpp"
-#include "mast/solvers/nlp/solver.hpp"
+#include "mast/solvers/least_squares/least_squares_solver.hpp"
+#include "mast/solvers/least_squares/uncertainty.hpp"
 
 namespace mast::fitting {
 
@@ -55,7 +55,8 @@ FollowerPrediction idm_prediction(const problems::FollowerCase& c, const problem
                                   const problems::IdmSimulationOptions& simulation = {});
 
 struct IdmFitOptions {
-  std::string solver = "ipopt";   // or any solvers::solver_names() entry, e.g. "nlopt-bobyqa"
+  std::string solver = "ceres";   // or any solvers::least_squares_solver_names() entry, e.g.
+                                  // "ipopt" or "nlopt-bobyqa"; replaces solver_options.solver
   std::array<bool, problems::kIdmParameters> free{true, true, true, true, true};
   problems::IdmParameters start;  // start of free parameters, value of fixed ones
   problems::IdmBounds bounds;
@@ -66,25 +67,28 @@ struct IdmFitOptions {
   /// derivative-free and global methods and for local methods on multimodal fits.
   int starts = 1;
   std::uint64_t seed = 1;  // also passed to stochastic NLopt methods
-  solvers::SolverOptions solver_options;
+  solvers::LeastSquaresOptions solver_options;
+  solvers::UncertaintyOptions uncertainty;
 };
 
 struct IdmEstimate {
   problems::IdmParameters parameters;
   Eigen::VectorXd values;       // all 5, in IdmParameter order
-  Eigen::VectorXd stderrs;      // 5; 0 for fixed parameters; +inf if J^T J is singular
+  Eigen::VectorXd stderrs;      // 5; 0 for fixed parameters, NaN at a bound, +inf along a null
+                                // direction (uncertainty.hpp)
   Eigen::MatrixXd correlation;  // 5 x 5; identity on fixed rows and columns
-  bool identifiable = false;    // J^T J of the free parameters is numerically invertible
-  /// Free parameters within 1e-6 (relative to the bound width) of a bound: their standard
-  /// errors and correlations are not meaningful (the optimum is not stationary there).
+  solvers::Uncertainty uncertainty;  // with the flag of every parameter
+  bool identifiable = false;    // no free parameter is flagged null_direction or relative_stderr
+  /// Free parameters on a bound (uncertainty.flags == at_bound): their standard errors are not
+  /// meaningful (the optimum is not stationary there).
   std::array<bool, problems::kIdmParameters> at_bound{};
   std::vector<int> free;        // indices of the estimated parameters
   TrajectoryErrors errors;      // pooled over the cases
   std::vector<TrajectoryErrors> per_case;
   double cost = 0;              // (1/2) sum r^2 of the fitted objective at the estimate
   int residuals = 0;
-  solvers::Result solve;            // of the best start
-  int total_evaluations = 0;    // over all starts
+  solvers::LeastSquaresResult solve;  // of the best start
+  int total_evaluations = 0;    // residual evaluations over all starts
   int starts_run = 0;
   int starts_succeeded = 0;
   bool success() const { return solve.success(); }

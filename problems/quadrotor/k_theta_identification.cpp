@@ -5,87 +5,15 @@
 #include <limits>
 #include <cmath>
 #include <memory>
-#include <mutex>
 #include <stdexcept>
 
-#include "mast/solvers/nlp/autodiff.hpp"
+#include "mast/solvers/least_squares/residual_blocks.hpp"
 #include <unsupported/Eigen/AutoDiff>
 
 namespace mast::problems {
 namespace {
 
 using FixedAD = Eigen::AutoDiffScalar<Eigen::Matrix<double, kKThetaParameters, 1>>;
-using SecondAD = Eigen::AutoDiffScalar<Eigen::Matrix<FixedAD, kKThetaParameters, 1>>;
-
-// The exact Hessian of (1/2) |r(p)|^2 by forward over forward automatic differentiation.
-Eigen::MatrixXd exact_hessian(const KThetaAxisData& data, const Eigen::VectorXd& p) {
-  constexpr int n = kKThetaParameters;
-  Eigen::Matrix<SecondAD, Eigen::Dynamic, 1> q(n);
-  for (int j = 0; j < n; ++j) {
-    const FixedAD inner(p(j), n, j);
-    Eigen::Matrix<FixedAD, n, 1> outer;
-    for (int k = 0; k < n; ++k) outer(k) = FixedAD(k == j ? 1.0 : 0.0, Eigen::Matrix<double, n, 1>::Zero());
-    q(j) = SecondAD(inner, outer);
-  }
-  const auto r = k_theta_residuals<SecondAD>(data, q);
-  Eigen::MatrixXd h = Eigen::MatrixXd::Zero(n, n);
-  for (Eigen::Index i = 0; i < r.size(); ++i) {
-    // d2(r^2/2) = dr dr^T + r d2r.
-    const double ri = r(i).value().value();
-    Eigen::Matrix<double, n, 1> g;
-    for (int a = 0; a < n; ++a) g(a) = r(i).derivatives()(a).value();
-    h += g * g.transpose();
-    for (int a = 0; a < n; ++a) h.row(a) += ri * r(i).derivatives()(a).derivatives().transpose();
-  }
-  return 0.5 * (h + h.transpose());
-}
-
-// 1/2 |r|^2 over the scaled parameters, with the gradient J^T r from one forward-mode pass
-// (derivative vectors of fixed size, on the stack) and the exact Hessian (forward over
-// forward): Ipopt then takes Newton steps instead of building a limited-memory approximation.
-class SquaredError final : public solvers::CostTerm {
- public:
-  SquaredError(std::shared_ptr<const KThetaAxisData> data, Eigen::VectorXd scale)
-      : solvers::CostTerm("squared_position_error", {"scaled_parameters"}), data_(std::move(data)),
-        scale_(std::move(scale)) {}
-
-  int expected_size(int) const override { return kKThetaParameters; }
-
-  double evaluate(solvers::Blocks x) const override {
-    const Eigen::VectorXd p = scale_.cwiseProduct(x[0]);
-    return 0.5 * k_theta_residuals<double>(*data_, p).squaredNorm();
-  }
-
-  void gradient(solvers::Blocks x, int, Eigen::Ref<Eigen::VectorXd> grad) const override {
-    std::lock_guard<std::mutex> lock(mutex_);
-    update(x);
-    grad = scale_.cwiseProduct(J_.transpose() * r_);
-  }
-
-  bool has_hessian() const override { return true; }
-  void hessian(solvers::Blocks x, Eigen::Ref<Eigen::MatrixXd> h) const override {
-    std::lock_guard<std::mutex> lock(mutex_);
-    update(x);
-    h = scale_.asDiagonal() * exact_hessian(*data_, scale_.cwiseProduct(x[0])) * scale_.asDiagonal();
-  }
-
- private:
-  void update(solvers::Blocks x) const {
-    const Eigen::VectorXd p = scale_.cwiseProduct(x[0]);
-    if (has_cache_ && p == p_) return;
-    J_ = k_theta_jacobian(*data_, p, &r_);
-    p_ = p;
-    has_cache_ = true;
-  }
-
-  mutable std::mutex mutex_;
-  mutable bool has_cache_ = false;
-  mutable Eigen::VectorXd p_, r_;
-  mutable Eigen::MatrixXd J_;
-  std::shared_ptr<const KThetaAxisData> data_;
-  Eigen::VectorXd scale_;
-};
-
 }  // namespace
 
 Eigen::MatrixXd k_theta_jacobian(const KThetaAxisData& data, const Eigen::VectorXd& p,
@@ -176,21 +104,25 @@ KThetaProblem k_theta_problem(const KThetaAxisData& data, const KThetaBounds& b)
   Eigen::VectorXd lo(kKThetaParameters), hi(kKThetaParameters);
   lo << b.k_theta_min, b.lag_min, -solvers::kInf, -solvers::kInf;
   hi << b.k_theta_max, b.lag_max, solvers::kInf, solvers::kInf;
-  const Eigen::VectorXd start = guess.cwiseMax(lo).cwiseMin(hi);
-  // Scale each parameter by the norm of its residual-Jacobian column at the start, so that the
-  // quasi-Newton method sees a problem of unit sensitivities (the raw columns differ by orders
-  // of magnitude: a metre of x0 against a radian of theta0).
-  const Eigen::MatrixXd J = k_theta_jacobian(data, start);
   KThetaProblem out;
-  out.scale = Eigen::VectorXd::Ones(kKThetaParameters);
-  for (int j = 0; j < kKThetaParameters; ++j) {
-    const double norm2 = J.col(j).squaredNorm();
-    if (norm2 > 0 && std::isfinite(norm2)) out.scale(j) = 1 / std::sqrt(norm2);
-  }
-  const Eigen::VectorXd inv = out.scale.cwiseInverse();
-  out.problem.add_variables({"scaled_parameters", lo.cwiseProduct(inv), hi.cwiseProduct(inv),
-                             start.cwiseProduct(inv)});
-  out.problem.add_cost(std::make_unique<SquaredError>(std::make_shared<const KThetaAxisData>(data), out.scale));
+  // Scaled by the layer with the residual-Jacobian column norms at the start (the raw columns
+  // differ by orders of magnitude: a metre of x0 against a radian of theta0).
+  out.problem.add_parameters({KThetaProblem::kBlock, guess.cwiseMax(lo).cwiseMin(hi), lo, hi, {},
+                              {"k_theta", "lag", "initial_position", "initial_velocity"}});
+  auto shared = std::make_shared<const KThetaAxisData>(data);
+  // One forward-mode pass (fixed-size derivative vectors, on the stack) gives both.
+  out.problem.add_residuals(solvers::function_residuals(
+      "position_errors", {KThetaProblem::kBlock}, data.measured_rows(),
+      [shared](solvers::Blocks x, Eigen::Ref<Eigen::VectorXd> r, std::vector<Eigen::MatrixXd>* jac) {
+        const Eigen::VectorXd p = x[0];
+        if (jac == nullptr) {
+          r = k_theta_residuals<double>(*shared, p);
+          return;
+        }
+        Eigen::VectorXd res;
+        (*jac)[0] = k_theta_jacobian(*shared, p, &res);
+        r = res;
+      }));
   return out;
 }
 

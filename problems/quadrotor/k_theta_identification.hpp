@@ -11,9 +11,9 @@
 // v(t_0) absorbs; as a fifth unknown it was nearly collinear with v(t_0), the Hessian nearly
 // singular, and Ipopt crawled along that direction for 40-80 iterations instead of 10.) Each
 // interval is integrated exactly (constant command: exponentials and polynomials), templated on
-// the scalar, so the residuals r_i = x_model(t_i) - x_measured_i, their exact Jacobian and the
-// exact Hessian of (1/2) sum r_i^2 (forward-mode automatic differentiation, nested for the
-// Hessian) come from the same code. The NLP minimises (1/2) sum r_i^2 with Ipopt.
+// the scalar, so the residuals r_i = x_model(t_i) - x_measured_i and their exact Jacobian
+// come from the same code (forward-mode automatic differentiation), and the least-squares layer
+// minimises (1/2) sum r_i^2 (Ceres's Levenberg-Marquardt by default).
 //
 // k_theta is the gain of the linearisation about hover (for the quadrotor model F_hover / m = g;
 // docs/quadrotor.md derives it and measures the model error). The model is an identification
@@ -28,7 +28,7 @@
 #include <string>
 #include <vector>
 
-#include "mast/solvers/nlp/problem.hpp"
+#include "mast/solvers/least_squares/least_squares_problem.hpp"
 
 namespace mast::problems {
 
@@ -93,13 +93,13 @@ struct KThetaBounds {
 /// projection).
 Eigen::VectorXd k_theta_initial_guess(const KThetaAxisData& data, const KThetaBounds& bounds = {});
 
-/// The NLP: variable block "scaled_parameters" (4; parameters = scale .* variables, scale from
-/// the residual Jacobian's column norms at the start), cost "squared_position_error", started
-/// from k_theta_initial_guess clamped into the bounds.
+/// The least-squares problem: parameter block "k_theta_parameters" (4, in KThetaParameter
+/// order; k_theta and the lag within their bounds), started from k_theta_initial_guess clamped
+/// into the bounds, residual block "position_errors" (k_theta_residuals with the Jacobian of
+/// k_theta_jacobian).
 struct KThetaProblem {
-  solvers::Problem problem;
-  Eigen::VectorXd scale;
-  Eigen::VectorXd parameters(const Eigen::VectorXd& x) const { return scale.cwiseProduct(x); }
+  solvers::LeastSquaresProblem problem;
+  static constexpr const char* kBlock = "k_theta_parameters";
 };
 KThetaProblem k_theta_problem(const KThetaAxisData& data, const KThetaBounds& bounds = {});
 

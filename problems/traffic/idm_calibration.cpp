@@ -6,6 +6,7 @@
 #include <sstream>
 #include <stdexcept>
 #include "mast/common/text.hpp"
+#include "mast/solvers/least_squares/residual_blocks.hpp"
 
 namespace mast::problems {
 namespace {
@@ -18,25 +19,15 @@ namespace {
   fail(c, "row " + std::to_string(row) + ": " + what);
 }
 
-// (1/2) sum r^2 over the cases, for the free parameters given as scaled variables.
-struct HalfSquaredError {
-  std::shared_ptr<const std::vector<FollowerCase>> cases;  // the problem owns a copy
-  std::vector<int> free;
-  Eigen::VectorXd fixed, scale;
+// The residuals of one case for the full parameter block.
+struct CaseResiduals {
+  std::shared_ptr<const FollowerCase> c;  // the problem owns a copy
   IdmObjective objective;
   IdmSimulationOptions simulation;
 
   template <class S>
-  S operator()(const std::vector<solvers::Vec<S>>& x) const {
-    IdmVec<S> p(kIdmParameters);
-    const S zero = 0.0 * x[0](0);
-    for (int j = 0; j < kIdmParameters; ++j) p(j) = zero + fixed(j);
-    for (std::size_t k = 0; k < free.size(); ++k) {
-      const auto kk = static_cast<Eigen::Index>(k);
-      p(free[k]) = scale(kk) * x[0](kk);
-    }
-    const IdmVec<S> r = idm_residuals<S>(*cases, p, objective, simulation);
-    return 0.5 * r.squaredNorm();
+  void operator()(const std::vector<solvers::Vec<S>>& x, solvers::Vec<S>& r) const {
+    r = idm_case_residuals<S>(*c, x[0], objective, simulation);
   }
 };
 
@@ -146,51 +137,16 @@ const char* to_string(IdmObjective objective) {
   return "?";
 }
 
-int idm_residual_count(const std::vector<FollowerCase>& cases, IdmObjective objective) {
+int idm_case_residual_count(const FollowerCase& c, IdmObjective objective) {
   int m = 0;
-  for (const FollowerCase& c : cases)
-    for (std::size_t i = 1; i < c.size(); ++i)
-      m += (objective == IdmObjective::position || c.has_leader(i)) ? 1 : 0;
+  for (std::size_t i = 1; i < c.size(); ++i) m += (objective == IdmObjective::position || c.has_leader(i)) ? 1 : 0;
   return m;
 }
 
-IdmJacobian idm_residual_jacobian(const std::vector<FollowerCase>& cases, const Eigen::VectorXd& p,
-                                  const std::vector<int>& columns, IdmObjective objective,
-                                  const IdmSimulationOptions& o) {
-  using AD = solvers::AutoDiff;
-  const auto nc = static_cast<Eigen::Index>(columns.size());
-  IdmVec<AD> pa(kIdmParameters);
-  for (int j = 0; j < kIdmParameters; ++j) pa(j) = AD(p(j), Eigen::VectorXd::Zero(nc));
-  for (Eigen::Index k = 0; k < nc; ++k) pa(columns[static_cast<std::size_t>(k)]) =
-      AD(p(columns[static_cast<std::size_t>(k)]), nc, k);
-  const IdmVec<AD> r = idm_residuals<AD>(cases, pa, objective, o);
-  IdmJacobian out;
-  out.residuals.resize(r.size());
-  out.jacobian.resize(r.size(), nc);
-  for (Eigen::Index i = 0; i < r.size(); ++i) {
-    out.residuals(i) = r(i).value();
-    for (Eigen::Index k = 0; k < nc; ++k)
-      out.jacobian(i, k) = r(i).derivatives().size() > k ? r(i).derivatives()(k) : 0.0;
-  }
-  return out;
-}
-
-Eigen::VectorXd IdmProblem::parameters(const Eigen::VectorXd& x) const {
-  Eigen::VectorXd p = fixed;
-  for (std::size_t k = 0; k < free.size(); ++k) {
-    const auto kk = static_cast<Eigen::Index>(k);
-    p(free[k]) = scale(kk) * x(kk);
-  }
-  return p;
-}
-
-Eigen::VectorXd IdmProblem::variables(const Eigen::VectorXd& p) const {
-  Eigen::VectorXd x(static_cast<Eigen::Index>(free.size()));
-  for (std::size_t k = 0; k < free.size(); ++k) {
-    const auto kk = static_cast<Eigen::Index>(k);
-    x(kk) = p(free[k]) / scale(kk);
-  }
-  return x;
+int idm_residual_count(const std::vector<FollowerCase>& cases, IdmObjective objective) {
+  int m = 0;
+  for (const FollowerCase& c : cases) m += idm_case_residual_count(c, objective);
+  return m;
 }
 
 IdmProblem idm_problem(const std::vector<FollowerCase>& cases, const IdmProblemOptions& o) {
@@ -227,27 +183,19 @@ IdmProblem idm_problem(const std::vector<FollowerCase>& cases, const IdmProblemO
         if (c.has_leader(i) && !(c.observed_gap(i) > 0))
           fail_row(c, i, "observed gap " + common::shortest(c.observed_gap(i)) +
                              " m is not > 0; the log-gap objective needs positive gaps");
-  out.fixed = start;
-  // Scale each free parameter by the norm of its residual-Jacobian column at the start, so the
-  // solver sees unit sensitivities (a m/s of v0 moves positions far more than a m of s0).
-  const IdmJacobian jac = idm_residual_jacobian(cases, start, out.free, o.objective, o.simulation);
-  const auto nf = static_cast<Eigen::Index>(out.free.size());
-  out.scale = Eigen::VectorXd::Ones(nf);
-  for (Eigen::Index k = 0; k < nf; ++k) {
-    const double norm = jac.jacobian.col(k).norm();
-    if (norm > 0 && std::isfinite(norm)) out.scale(k) = 1 / norm;
+  Eigen::VectorXd lower = lo, upper = hi;
+  for (int j = 0; j < kIdmParameters; ++j)
+    if (!o.free[static_cast<std::size_t>(j)]) lower(j) = upper(j) = start(j);
+  std::vector<std::string> names;
+  for (int j = 0; j < kIdmParameters; ++j) names.emplace_back(idm_parameter_name(j));
+  out.problem.add_parameters({IdmProblem::kBlock, start, lower, upper, {}, names});
+  for (std::size_t k = 0; k < cases.size(); ++k) {
+    const int rows = idm_case_residual_count(cases[k], o.objective);
+    if (rows == 0) continue;
+    out.problem.add_residuals(solvers::autodiff_residuals(
+        "case " + std::to_string(k) + ": " + cases[k].name, {{IdmProblem::kBlock, kIdmParameters}}, rows,
+        CaseResiduals{std::make_shared<const FollowerCase>(cases[k]), o.objective, o.simulation}));
   }
-  Eigen::VectorXd xl(nf), xu(nf);
-  for (Eigen::Index k = 0; k < nf; ++k) {
-    xl(k) = lo(out.free[static_cast<std::size_t>(k)]) / out.scale(k);
-    xu(k) = hi(out.free[static_cast<std::size_t>(k)]) / out.scale(k);
-  }
-  out.problem.add_variables({IdmProblem::kBlock, xl, xu, out.variables(start)});
-  out.problem.add_cost(solvers::autodiff_cost(
-      std::string("half_squared_") + to_string(o.objective) + "_error",
-      {{IdmProblem::kBlock, static_cast<int>(nf)}},
-      HalfSquaredError{std::make_shared<const std::vector<FollowerCase>>(cases), out.free, out.fixed,
-                       out.scale, o.objective, o.simulation}));
   return out;
 }
 

@@ -1,8 +1,8 @@
 #pragma once
-// Intelligent Driver Model (IDM) calibration as an NLP: the longitudinal baseline of traffic
-// identification, calibrated "the same way" as mast's k_theta identification (templated residuals,
-// one scaled variable block, an autodiff cost, Gauss-Newton standard errors from the exact
-// Jacobian).
+// Intelligent Driver Model (IDM) calibration as a least-squares problem: the longitudinal
+// baseline of traffic identification, calibrated "the same way" as mast's k_theta and lane-less
+// identifications (templated residuals, exact Jacobians, one least-squares layer and one
+// uncertainty module, solvers/least_squares/).
 //
 // Model (Treiber, Hennecke and Helbing 2000; Treiber and Kesting, Traffic Flow Dynamics, 2013):
 //   dv/dt = a [1 - (v/v0)^delta - (s*(v, dv)/s)^2],   delta = 4 (fixed),
@@ -32,8 +32,8 @@
 #include <string>
 #include <vector>
 
+#include "mast/solvers/least_squares/least_squares_problem.hpp"
 #include "mast/solvers/nlp/autodiff.hpp"
-#include "mast/solvers/nlp/problem.hpp"
 
 namespace mast::problems {
 
@@ -189,43 +189,34 @@ const char* to_string(IdmObjective objective);
 /// initial state, identically matched, and never counts).
 int idm_residual_count(const std::vector<FollowerCase>& cases, IdmObjective objective);
 
-/// Residuals of the objective over all cases, in case order, for full parameters p (5).
+/// Number of residuals of the objective for one case.
+int idm_case_residual_count(const FollowerCase& c, IdmObjective objective);
+
+/// Residuals of the objective for one case, for full parameters p (5).
 template <class S>
-IdmVec<S> idm_residuals(const std::vector<FollowerCase>& cases, const IdmVec<S>& p,
-                        IdmObjective objective, const IdmSimulationOptions& o = {}) {
+IdmVec<S> idm_case_residuals(const FollowerCase& c, const IdmVec<S>& p, IdmObjective objective,
+                             const IdmSimulationOptions& o = {}) {
   using std::log;
-  IdmVec<S> r(idm_residual_count(cases, objective));
+  IdmVec<S> r(idm_case_residual_count(c, objective));
   Eigen::Index m = 0;
-  for (const FollowerCase& c : cases) {
-    const IdmTrajectory<S> sim = simulate_idm_follower<S>(c, p, o);
-    const double half = 0.5 * (c.length + c.leader_length);
-    for (std::size_t i = 1; i < c.size(); ++i) {
-      const auto ii = static_cast<Eigen::Index>(i);
-      if (objective == IdmObjective::position) {
-        r(m++) = sim.y(ii) - c.y[i];
-      } else if (c.has_leader(i)) {
-        const S s_sim = (c.leader_y[i] - half) - sim.y(ii);
-        if (objective == IdmObjective::gap) {
-          r(m++) = s_sim - c.observed_gap(i);
-        } else {
-          const S s_eff = s_sim < o.gap_floor ? S(0.0 * s_sim + o.gap_floor) : s_sim;
-          r(m++) = log(s_eff / c.observed_gap(i));
-        }
+  const IdmTrajectory<S> sim = simulate_idm_follower<S>(c, p, o);
+  const double half = 0.5 * (c.length + c.leader_length);
+  for (std::size_t i = 1; i < c.size(); ++i) {
+    const auto ii = static_cast<Eigen::Index>(i);
+    if (objective == IdmObjective::position) {
+      r(m++) = sim.y(ii) - c.y[i];
+    } else if (c.has_leader(i)) {
+      const S s_sim = (c.leader_y[i] - half) - sim.y(ii);
+      if (objective == IdmObjective::gap) {
+        r(m++) = s_sim - c.observed_gap(i);
+      } else {
+        const S s_eff = s_sim < o.gap_floor ? S(0.0 * s_sim + o.gap_floor) : s_sim;
+        r(m++) = log(s_eff / c.observed_gap(i));
       }
     }
   }
   return r;
 }
-
-/// Residual vector and exact Jacobian (forward-mode AD) with respect to the parameters listed
-/// in `columns` (indices into the 5 IDM parameters), at full parameters p.
-struct IdmJacobian {
-  Eigen::VectorXd residuals;
-  Eigen::MatrixXd jacobian;  // residuals x columns.size()
-};
-IdmJacobian idm_residual_jacobian(const std::vector<FollowerCase>& cases, const Eigen::VectorXd& p,
-                                  const std::vector<int>& columns, IdmObjective objective,
-                                  const IdmSimulationOptions& o = {});
 
 struct IdmBounds {
   IdmParameters lower{1.0, 0.1, 0.0, 0.1, 0.1};
@@ -240,22 +231,19 @@ struct IdmProblemOptions {
   IdmSimulationOptions simulation;
 };
 
-/// The NLP: variable block "scaled_idm_parameters" (one entry per free parameter; parameter =
-/// scale .* variable, scale = 1 / (norm of the residual-Jacobian column at the start), 1 for a
-/// column of zeros), cost "half_squared_<objective>_error" = (1/2) sum r^2.
+/// The least-squares problem: one parameter block "idm_parameters" (all 5, in IdmParameter
+/// order, within the bounds; a parameter that is not free is held at its start with lower =
+/// upper), one residual block per case with residuals ("case K: NAME"; a case without residuals
+/// of the objective, e.g. free road for the gap objective, adds none). Jacobians by forward-mode
+/// automatic differentiation of idm_case_residuals; the layer scales the parameters by their
+/// Jacobian column norms at the start.
 struct IdmProblem {
-  solvers::Problem problem;
-  std::vector<int> free;       // indices of the free parameters, ascending
-  Eigen::VectorXd fixed;       // all 5 parameters; the free entries hold the start
-  Eigen::VectorXd scale;       // one per free parameter
+  solvers::LeastSquaresProblem problem;
+  std::vector<int> free;  // indices of the free parameters, ascending
   IdmObjective objective = IdmObjective::position;
   IdmSimulationOptions simulation;
 
-  static constexpr const char* kBlock = "scaled_idm_parameters";
-  /// Full parameters (5) of a flat NLP point.
-  Eigen::VectorXd parameters(const Eigen::VectorXd& x) const;
-  /// The NLP point of full parameters (5).
-  Eigen::VectorXd variables(const Eigen::VectorXd& parameters) const;
+  static constexpr const char* kBlock = "idm_parameters";
 };
 
 /// Throws std::invalid_argument for bad cases (validate), no free parameter, bounds with

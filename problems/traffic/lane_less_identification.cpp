@@ -2,11 +2,11 @@
 
 #include <cmath>
 #include <memory>
-#include <mutex>
 #include <sstream>
 #include <stdexcept>
 
 #include "mast/dynamics/integrators/rk4.hpp"
+#include "mast/solvers/least_squares/residual_blocks.hpp"
 #include "mast/solvers/nlp/autodiff.hpp"
 #include "mast/common/text.hpp"
 #include "mast/common/assert.hpp"
@@ -313,65 +313,6 @@ Eigen::MatrixXd identification_jacobian(const std::vector<IdentificationCase>& c
                                              : jacobian_with<solvers::AutoDiff>(cases, s, theta, residuals);
 }
 
-namespace {
-
-// 1/2 |r|^2 with the gradient J^T r from one forward-mode pass (derivative vectors on the stack
-// for up to kBoundedDerivatives unknowns: the simulation runs thousands of scalar operations,
-// and heap-allocated derivative vectors made the gradient several times slower).
-class SquaredError final : public solvers::CostTerm {
- public:
-  SquaredError(std::shared_ptr<const std::vector<IdentificationCase>> cases,
-               std::shared_ptr<const IdentificationSetup> setup, Eigen::VectorXd scale)
-      : solvers::CostTerm("squared_position_error", {"scaled_theta"}), cases_(std::move(cases)),
-        setup_(std::move(setup)), scale_(std::move(scale)) {}
-
-  int expected_size(int) const override { return static_cast<int>(scale_.size()); }
-
-  double evaluate(solvers::Blocks x) const override {
-    const Eigen::VectorXd theta = scale_.cwiseProduct(x[0]);
-    return 0.5 * identification_residuals<double>(*cases_, *setup_, theta).squaredNorm();
-  }
-
-  void gradient(solvers::Blocks x, int, Eigen::Ref<Eigen::VectorXd> grad) const override {
-    std::lock_guard<std::mutex> lock(cache_mutex_);
-    update(x);
-    grad = scale_.cwiseProduct(J_.transpose() * r_);
-  }
-
-  // Gauss-Newton: J^T J, the Hessian without the second derivatives of the residuals (their
-  // weight, the residuals, is small near a good fit). With it Ipopt takes tens of iterations
-  // where its limited-memory approximation took thousands (the initial states and the gains
-  // are strongly correlated).
-  bool has_hessian() const override { return true; }
-  void hessian(solvers::Blocks x, Eigen::Ref<Eigen::MatrixXd> h) const override {
-    std::lock_guard<std::mutex> lock(cache_mutex_);
-    update(x);
-    const Eigen::MatrixXd Js = J_ * scale_.asDiagonal();
-    h = Js.transpose() * Js;
-  }
-
- private:
-  // Ipopt asks for the gradient and the Hessian at the same point: one forward pass serves both.
-  void update(solvers::Blocks x) const {
-    const Eigen::VectorXd theta = scale_.cwiseProduct(x[0]);
-    if (has_cache_ && theta == theta_) return;
-    J_ = identification_jacobian(*cases_, *setup_, theta, &r_);
-    theta_ = theta;
-    has_cache_ = true;
-  }
-
-  mutable std::mutex cache_mutex_;
-  mutable bool has_cache_ = false;
-  mutable Eigen::VectorXd theta_, r_;
-  mutable Eigen::MatrixXd J_;
-
-  std::shared_ptr<const std::vector<IdentificationCase>> cases_;
-  std::shared_ptr<const IdentificationSetup> setup_;
-  Eigen::VectorXd scale_;
-};
-
-}  // namespace
-
 LaneLessIdentificationProblem lane_less_identification_problem(
     const std::vector<IdentificationCase>& cases, const IdentificationSetup& s) {
   for (const auto& c : cases) validate(c);
@@ -393,23 +334,40 @@ LaneLessIdentificationProblem lane_less_identification_problem(
     hi(static_cast<Eigen::Index>(q)) = s.upper[i];
   }
   const Eigen::VectorXd start = theta0.cwiseMax(lo).cwiseMin(hi);
-  // Scale by the residual Jacobian's column norms at the start (unit sensitivities for the
-  // quasi-Newton method: a metre of initial position against a unit of k_y).
   const Eigen::MatrixXd J = identification_jacobian(cases, s, start);
-  LaneLessIdentificationProblem out;
-  out.scale = Eigen::VectorXd::Ones(n);
-  // A column that is numerically zero (a parameter without influence here, e.g. the weight
-  // exponent when every list has one edge) keeps scale 1: 1/|col| would blow its steps up.
+  Eigen::VectorXd scale = Eigen::VectorXd::Ones(n);
   const double largest = J.colwise().norm().maxCoeff();
   for (int j = 0; j < n; ++j) {
     const double norm = J.col(j).norm();
-    if (norm > 1e-8 * largest && std::isfinite(norm)) out.scale(j) = 1 / norm;
+    if (norm > 1e-8 * largest && std::isfinite(norm)) scale(j) = 1 / norm;
   }
-  const Eigen::VectorXd inv = out.scale.cwiseInverse();
-  out.problem.add_variables({"scaled_theta", lo.cwiseProduct(inv), hi.cwiseProduct(inv), start.cwiseProduct(inv)});
-  out.problem.add_cost(std::make_shared<SquaredError>(
-      std::make_shared<const std::vector<IdentificationCase>>(cases),
-      std::make_shared<const IdentificationSetup>(s), out.scale));
+  std::vector<std::string> names;
+  for (TrafficParameter q : s.free) names.emplace_back(kTrafficParameterNames[static_cast<std::size_t>(q)]);
+  if (s.fit_initial_state)
+    for (std::size_t k = 0; k < cases.size(); ++k)
+      for (std::size_t r = 0; r < cases[k].modelled.size(); ++r)
+        for (const char* state : {"x", "y", "vx", "vy"})
+          names.push_back("case " + std::to_string(k) + " vehicle " + std::to_string(cases[k].modelled[r]) + " " +
+                          state + "(0)");
+  LaneLessIdentificationProblem out;
+  out.problem.add_parameters({LaneLessIdentificationProblem::kBlock, start, lo, hi, scale, names});
+  auto shared_cases = std::make_shared<const std::vector<IdentificationCase>>(cases);
+  auto setup = std::make_shared<const IdentificationSetup>(s);
+  // One forward-mode pass gives residuals and Jacobian (derivative vectors on the stack for up to
+  // kBoundedDerivatives unknowns: the simulation runs thousands of scalar operations, and
+  // heap-allocated derivative vectors made it several times slower); residuals alone in double.
+  out.problem.add_residuals(solvers::function_residuals(
+      "position_errors", {LaneLessIdentificationProblem::kBlock}, static_cast<int>(J.rows()),
+      [shared_cases, setup](solvers::Blocks x, Eigen::Ref<Eigen::VectorXd> r, std::vector<Eigen::MatrixXd>* jac) {
+        const Eigen::VectorXd theta = x[0];
+        if (jac == nullptr) {
+          r = identification_residuals<double>(*shared_cases, *setup, theta);
+          return;
+        }
+        Eigen::VectorXd res;
+        (*jac)[0] = identification_jacobian(*shared_cases, *setup, theta, &res);
+        r = res;
+      }));
   return out;
 }
 

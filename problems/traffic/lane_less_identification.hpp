@@ -26,7 +26,7 @@
 #include "mast/dynamics/traffic/lane_less_simulation.hpp"
 #include "mast/dynamics/traffic/traffic_scene.hpp"
 #include "mast/solvers/nlp/autodiff.hpp"
-#include "mast/solvers/nlp/problem.hpp"
+#include "mast/solvers/least_squares/least_squares_problem.hpp"
 
 namespace mast::problems {
 
@@ -125,16 +125,19 @@ Eigen::MatrixXd identification_jacobian(const std::vector<IdentificationCase>& c
                                         const IdentificationSetup& s, const Eigen::VectorXd& theta,
                                         Eigen::VectorXd* residuals = nullptr);
 
-/// The NLP: variable block "scaled_theta" (theta = scale .* variables, scale from the residual
-/// Jacobian's column norms at the start), cost "squared_position_error" (1/2 sum r^2).
+/// The least-squares problem: one parameter block "theta" (theta_size entries: the free
+/// parameters within their bounds, then the initial states, unbounded), one residual block
+/// "position_errors" (identification_residuals, Jacobian by identification_jacobian). Each entry
+/// is scaled by its residual-Jacobian column norm at the start; a column that is numerically
+/// zero (a parameter without influence here, e.g. the weight exponent when every list has one
+/// edge) keeps scale 1, since 1/|col| would blow its steps up.
 struct LaneLessIdentificationProblem {
-  solvers::Problem problem;
-  Eigen::VectorXd scale;
-  Eigen::VectorXd theta(const Eigen::VectorXd& x) const { return scale.cwiseProduct(x); }
+  solvers::LeastSquaresProblem problem;
+  static constexpr const char* kBlock = "theta";
 };
 LaneLessIdentificationProblem lane_less_identification_problem(
     const std::vector<IdentificationCase>& cases, const IdentificationSetup& s);
-/// The same started at `theta0` (multi-start).
+/// The same started at `theta0` (multi-start), clamped into the bounds.
 LaneLessIdentificationProblem lane_less_identification_problem(
     const std::vector<IdentificationCase>& cases, const IdentificationSetup& s,
     const Eigen::VectorXd& theta0);

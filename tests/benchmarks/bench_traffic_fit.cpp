@@ -1,8 +1,9 @@
 // Identification of one thesis-sized case: six vehicles (one replayed), 15 s at
-// 10 Hz, case S3's scene with the thesis's camera noise, five gains free. Ipopt on exact
-// derivatives (with the Gauss-Newton Hessian) against derivative-free BOBYQA on the same
-// problem, with and without fitted initial states; one simulation of the case is the baseline.
-// Counters: evaluations = objective evaluations per fit.
+// 10 Hz, case S3's scene with the thesis's camera noise, five gains free. Ceres's
+// Levenberg-Marquardt and Ipopt (Gauss-Newton Hessian) on exact derivatives against
+// derivative-free BOBYQA on the same problem, with and without fitted initial states; one
+// simulation of the case is the baseline. Counters: evaluations = residual evaluations per fit
+// (simulations; those with the Jacobian are counted in jacobians).
 #include <benchmark/benchmark.h>
 
 #include <cmath>
@@ -41,15 +42,17 @@ void fit(benchmark::State& state, const char* solver, bool initial_states) {
   const auto s = setup(initial_states);
   mast::fitting::LaneLessFitOptions o;
   o.solver = solver;
-  int evaluations = 0, iterations = 0;
+  int evaluations = 0, jacobians = 0, iterations = 0;
   for (auto _ : state) {
     const auto e = mast::fitting::fit_lane_less({c.c}, s, o);
     if (!e.success()) state.SkipWithError("fit failed");
     evaluations = e.evaluations;
+    jacobians = e.solve.jacobian_evaluations;
     iterations = e.solve.iterations;
     benchmark::DoNotOptimize(e.estimate.data());
   }
   state.counters["evaluations"] = evaluations;
+  state.counters["jacobians"] = jacobians;
   state.counters["iterations"] = iterations;
 }
 
@@ -78,6 +81,10 @@ void BM_JacobianThesisCase(benchmark::State& state) {
 }
 BENCHMARK(BM_JacobianThesisCase)->Unit(benchmark::kMicrosecond);
 
+void BM_FitThesisCaseCeres(benchmark::State& s) { fit(s, "ceres", false); }
+void BM_FitThesisCaseCeresInitialStates(benchmark::State& s) { fit(s, "ceres", true); }
+BENCHMARK(BM_FitThesisCaseCeres)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_FitThesisCaseCeresInitialStates)->Unit(benchmark::kMillisecond);
 void BM_FitThesisCaseIpopt(benchmark::State& s) { fit(s, "ipopt", false); }
 void BM_FitThesisCaseBobyqa(benchmark::State& s) { fit(s, "nlopt-bobyqa", false); }
 void BM_FitThesisCaseIpoptInitialStates(benchmark::State& s) { fit(s, "ipopt", true); }

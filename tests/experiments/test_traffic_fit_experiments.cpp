@@ -14,7 +14,7 @@
 #include "mast/common/csv_table.hpp"
 #include "mast/experiments/config/config_table.hpp"
 #include "mast/experiments/traffic_fit/traffic_fit_config.hpp"
-#include "mast/solvers/nlp/derivative_check.hpp"
+#include "mast/solvers/least_squares/jacobian_check.hpp"
 #include "tests/support/run_mast.hpp"
 #include "tests/support/shipped_config_run.hpp"
 #include "tests/support/text_file.hpp"
@@ -34,10 +34,16 @@ TEST_F(TrafficFitRun, RealFollowerReportsModelAndBothBaselines) {
                                                  "trajectories.png", "rms_over_time.png"});
   const auto& o = s["outputs"];
   EXPECT_EQ(o["status"], "solved");
-  for (const char* p : {"k_y", "b_y", "g_y", "k_tilde"}) {
+  for (const char* p : {"k_y", "b_y", "g_y"}) {
     ASSERT_TRUE(o["estimate"].contains(p)) << p;
     EXPECT_TRUE(o["estimate"][p]["stderr"].is_number()) << p;
+    EXPECT_EQ(o["estimate"][p]["flag"], "none") << p;
   }
+  // k~ ends on its lower bound 0: flagged, with no standard error.
+  EXPECT_EQ(o["estimate"]["k_tilde"]["value"], 0.0);
+  EXPECT_EQ(o["estimate"]["k_tilde"]["flag"], "at_bound");
+  EXPECT_TRUE(o["estimate"]["k_tilde"]["at_bound"].get<bool>());
+  EXPECT_TRUE(o["estimate"]["k_tilde"]["stderr"].is_null());
   ASSERT_EQ(o["windows"].size(), 2u);
   const auto& cal = o["windows"][0];
   const auto& val = o["windows"][1];
@@ -156,8 +162,8 @@ TEST(TrafficFitDerivatives, ExactGradientMatchesFiniteDifferencesOnEveryShippedC
       setup.fit_initial_state = initial_states;
       const auto p = mast::problems::lane_less_identification_problem(cases, setup);
       mast::solvers::DerivativeCheckOptions o;
-      o.absolute_tolerance = 1e-6 * std::max(1.0, p.problem.cost(p.problem.initial_point()));
-      const auto report = mast::solvers::check_derivatives(p.problem, p.problem.initial_point(), o);
+      o.absolute_tolerance = 1e-6;
+      const auto report = mast::solvers::check_jacobians(p.problem, p.problem.initial_point(), o);
       EXPECT_TRUE(report.ok()) << entry.path() << (initial_states ? " with initial states\n" : "\n") << report.to_string();
       ++checked;
     }

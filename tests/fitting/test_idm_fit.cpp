@@ -14,7 +14,8 @@
 #include <string>
 
 #include "mast/fitting/traffic/idm_fit.hpp"
-#include "mast/solvers/nlp/derivative_check.hpp"
+#include "mast/solvers/least_squares/jacobian_check.hpp"
+#include "tests/support/fcdata_follower.hpp"
 
 namespace mf = mast::fitting;
 namespace mp = mast::problems;
@@ -85,42 +86,19 @@ mp::FollowerCase synthetic_free_road(const mp::IdmParameters& p, double noise_m,
   return c;
 }
 
-// Treiber's .FCdata: t pos v lane gap ID leadID leadCl; pos taken as the follower's front, gap
-// as leader rear minus follower front. Leader speed by central differences of its position.
+using mast::testing::read_fcdata_follower;
+std::string veh24_path() { return mast::testing::veh24_path(); }
 mp::FollowerCase read_fcdata(const std::string& path, const std::string& name) {
-  std::ifstream in(path);
-  if (!in) throw std::runtime_error("cannot open " + path);
-  mp::FollowerCase c;
-  c.name = name;
-  std::string line;
-  while (std::getline(in, line)) {
-    if (line.empty() || line[0] == '#') continue;
-    std::istringstream s(line);
-    double t, pos, v, lane, gap;
-    if (!(s >> t >> pos >> v >> lane >> gap)) continue;
-    c.t.push_back(t);
-    c.y.push_back(pos - c.length / 2);
-    c.vy.push_back(v);
-    c.leader_y.push_back(pos + gap + c.leader_length / 2);
-  }
-  const std::size_t n = c.size();
-  c.leader_vy.resize(n);
-  for (std::size_t i = 0; i < n; ++i) {
-    const std::size_t a = i == 0 ? 0 : i - 1, b = i + 1 == n ? i : i + 1;
-    c.leader_vy[i] = std::max(0.0, (c.leader_y[b] - c.leader_y[a]) / (c.t[b] - c.t[a]));
-  }
-  return c;
+  return read_fcdata_follower(path, name);
 }
-
-std::string veh24_path() { return std::string(MAST_SOURCE_DIR) + "/experiments/traffic_fit/data/veh24.FCdata"; }
 
 void print(const char* label, const mf::IdmEstimate& e) {
   std::printf("%s: %s (%s), %d evaluations over %d start(s), %d iterations, %.2f s\n", label,
               e.solve.solver.c_str(), std::string(mast::solvers::to_string(e.solve.status)).c_str(),
               e.total_evaluations, e.starts_run, e.solve.iterations, e.solve.wall_time_s);
   for (int j = 0; j < mp::kIdmParameters; ++j)
-    std::printf("  %-12s %9.4f +- %.4f%s\n", mp::idm_parameter_label(j).c_str(), e.values(j), e.stderrs(j),
-                e.at_bound[static_cast<std::size_t>(j)] ? "  (at its bound)" : "");
+    std::printf("  %-12s %9.4f +- %.4f  %s\n", mp::idm_parameter_label(j).c_str(), e.values(j), e.stderrs(j),
+                e.uncertainty.flags.empty() ? "" : mast::solvers::to_string(e.uncertainty.flags[static_cast<std::size_t>(j)]));
   std::printf("  rms position %.4f m, rms gap %.4f m, relative gap error %.4f, cost %.6f\n",
               e.errors.rms_position, e.errors.rms_gap, e.errors.relative_gap_error, e.cost);
 }
@@ -157,29 +135,32 @@ TEST(IdmFit, RecoversKnownParametersWithinThreeStandardErrors) {
 TEST(IdmFit, DerivativeCheckPassesAtTheCalibrationStart) {
   const std::vector<mp::FollowerCase> cases{synthetic_follower(truth(), 0.2, 3)};
   const mp::IdmProblem ip = mp::idm_problem(cases);
-  const auto report = mast::solvers::check_derivatives(ip.problem, ip.problem.initial_point());
+  const auto report = mast::solvers::check_jacobians(ip.problem, ip.problem.initial_point());
   EXPECT_TRUE(report.ok()) << report.to_string();
 }
 
-// BOBYQA (derivative-free, bounds only) must reach Ipopt's optimum: cost within 1e-6 relative and
-// every parameter within 1 % of one standard error.
-TEST(IdmFit, BobyqaReachesTheIpoptOptimum) {
+// Ipopt (Gauss-Newton through the NLP interface) and BOBYQA (derivative-free, bounds only) must
+// reach Ceres's optimum: cost within 1e-6 relative and every parameter within 1 % of one
+// standard error.
+TEST(IdmFit, IpoptAndBobyqaReachTheCeresOptimum) {
   const std::vector<mp::FollowerCase> cases{synthetic_follower(truth(), 0.2, 21),
                                             synthetic_free_road(truth(), 0.2, 22)};
-  const mf::IdmEstimate ipopt = mf::calibrate_idm(cases);
-  mf::IdmFitOptions o;
-  o.solver = "nlopt-bobyqa";
-  const mf::IdmEstimate bobyqa = mf::calibrate_idm(cases, o);
-  ASSERT_TRUE(ipopt.success()) << ipopt.solve.message;
-  ASSERT_TRUE(bobyqa.success()) << bobyqa.solve.message;
-  print("synthetic, ipopt", ipopt);
-  print("synthetic, bobyqa", bobyqa);
-  EXPECT_NEAR(bobyqa.cost, ipopt.cost, 1e-6 * ipopt.cost);
-  for (int j = 0; j < mp::kIdmParameters; ++j)
-    EXPECT_NEAR(bobyqa.values(j), ipopt.values(j), 0.01 * ipopt.stderrs(j)) << mp::idm_parameter_name(j);
-  EXPECT_GT(bobyqa.solve.evaluations, 0);
-  EXPECT_EQ(bobyqa.total_evaluations, bobyqa.solve.evaluations);
-  EXPECT_GT(ipopt.solve.evaluations, 0);
+  const mf::IdmEstimate ceres = mf::calibrate_idm(cases);
+  ASSERT_TRUE(ceres.success()) << ceres.solve.message;
+  EXPECT_EQ(ceres.solve.status, mast::solvers::Status::solved);
+  print("synthetic, ceres", ceres);
+  for (const char* name : {"ipopt", "nlopt-bobyqa"}) {
+    mf::IdmFitOptions o;
+    o.solver = name;
+    const mf::IdmEstimate other = mf::calibrate_idm(cases, o);
+    ASSERT_TRUE(other.success()) << name << ": " << other.solve.message;
+    print(name, other);
+    EXPECT_NEAR(other.cost, ceres.cost, 1e-6 * ceres.cost) << name;
+    for (int j = 0; j < mp::kIdmParameters; ++j)
+      EXPECT_NEAR(other.values(j), ceres.values(j), 0.01 * ceres.stderrs(j)) << name << " " << mp::idm_parameter_name(j);
+    EXPECT_GT(other.solve.residual_evaluations, 0);
+    EXPECT_EQ(other.total_evaluations, other.solve.residual_evaluations);
+  }
 }
 
 // Multi-start with the derivative-free method (Ipopt from random corners of the box can spend
@@ -201,7 +182,7 @@ TEST(IdmFit, MultiStartIsDeterministicAndKeepsTheBest) {
   EXPECT_EQ(a.values, b.values);
   EXPECT_EQ(a.total_evaluations, b.total_evaluations);
   EXPECT_LE(a.cost, single.cost * (1 + 1e-9));
-  EXPECT_GT(a.total_evaluations, a.solve.evaluations);
+  EXPECT_GT(a.total_evaluations, a.solve.residual_evaluations);
 }
 
 // A global stochastic method on the same problem (finite bounds by construction): it stops on its
@@ -212,7 +193,7 @@ TEST(IdmFit, GlobalCrs2RunsOnItsBudget) {
   mf::IdmFitOptions o;
   o.solver = "nlopt-crs2";
   o.seed = 3;
-  o.solver_options.max_evaluations = 3000;
+  o.solver_options.nlp.max_evaluations = 3000;
   const mf::IdmEstimate a = mf::calibrate_idm(cases, o), b = mf::calibrate_idm(cases, o);
   ASSERT_TRUE(a.success()) << a.solve.message;
   print("synthetic, crs2", a);
@@ -223,9 +204,9 @@ TEST(IdmFit, GlobalCrs2RunsOnItsBudget) {
   polish.solver = "nlopt-bobyqa";
   polish.start = a.parameters;
   const mf::IdmEstimate p = mf::calibrate_idm(cases, polish);
-  const mf::IdmEstimate ipopt = mf::calibrate_idm(cases);
-  ASSERT_TRUE(p.success() && ipopt.success());
-  EXPECT_NEAR(p.cost, ipopt.cost, 1e-6 * ipopt.cost);
+  const mf::IdmEstimate ceres = mf::calibrate_idm(cases);
+  ASSERT_TRUE(p.success() && ceres.success());
+  EXPECT_NEAR(p.cost, ceres.cost, 1e-6 * ceres.cost);
 }
 
 TEST(IdmFit, FixedParametersStayAtTheirValues) {

@@ -1,4 +1,4 @@
-// k_theta identification: exact derivatives, exact recovery without noise, the
+// k_theta identification: exact Jacobians, exact recovery without noise, the
 // coverage of the reported 2-sigma interval over seeded motion-capture logs of the
 // identification model and of the FULL quadrotor simulator flying the identification manoeuvre,
 // honest (wider) intervals from GPS-grade logs, and the model error of large-angle logs, pinned.
@@ -11,43 +11,21 @@
 
 #include "mast/fitting/k_theta/fit_k_theta.hpp"
 #include "mast/fitting/k_theta/simulated_flight_log.hpp"
-#include "mast/solvers/nlp/derivative_check.hpp"
+#include "mast/solvers/least_squares/jacobian_check.hpp"
 #include "tests/support/property_cases.hpp"
 
 namespace mf = mast::fitting;
 namespace mp = mast::problems;
 
-TEST(KThetaFit, GradientIsExact) {
+TEST(KThetaFit, JacobianIsExact) {
   mf::SimulatedLogSpec spec;
   spec.source = mf::LogSource::lagged_double_integrator;
   spec.duration_s = 5;
   const auto log = mf::simulate_flight_log(spec);
   const auto kp = mp::k_theta_problem(log.x);
-  const auto report = mast::solvers::check_derivatives(kp.problem, kp.problem.initial_point());
+  const auto report = mast::solvers::check_jacobians(kp.problem, kp.problem.initial_point());
   EXPECT_TRUE(report.ok()) << report.to_string();
-}
-
-// The cost also offers Ipopt its exact Hessian (forward over forward automatic differentiation):
-// it matches central differences of the exact gradient.
-TEST(KThetaFit, HessianIsExact) {
-  const auto log = mf::simulate_flight_log(mf::identification_manoeuvre(mf::Sensing::motion_capture));
-  const auto kp = mp::k_theta_problem(log.x);
-  ASSERT_TRUE(kp.problem.has_cost_hessian());
-  const int n = kp.problem.num_variables();
-  const Eigen::VectorXd x = kp.problem.initial_point() * 1.01;
-  Eigen::MatrixXd h(n, n), fd(n, n);
-  kp.problem.cost_hessian(x, h);
-  for (int j = 0; j < n; ++j) {
-    const double step = 1e-5 * std::max(1.0, std::abs(x(j)));
-    Eigen::VectorXd xp = x, xm = x, gp(n), gm(n);
-    xp(j) += step;
-    xm(j) -= step;
-    kp.problem.cost_gradient(xp, gp);
-    kp.problem.cost_gradient(xm, gm);
-    fd.col(j) = (gp - gm) / (2 * step);
-  }
-  EXPECT_LT((h - fd).cwiseAbs().maxCoeff(), 1e-6 * std::max(1.0, h.cwiseAbs().maxCoeff()))
-      << "exact\n" << h << "\ncentral differences\n" << fd;
+  EXPECT_EQ(report.entries_checked, 4 * kp.problem.num_residuals());
 }
 
 TEST(KThetaFit, RecoversTheModelExactlyWithoutNoise) {

@@ -10,7 +10,7 @@
 #include <string>
 
 #include "mast/problems/traffic/idm_calibration.hpp"
-#include "mast/solvers/nlp/derivative_check.hpp"
+#include "mast/solvers/least_squares/jacobian_check.hpp"
 
 namespace mp = mast::problems;
 
@@ -146,9 +146,13 @@ TEST(IdmSimulation, SpeedIsFlooredAndAnOverlapStaysFinite) {
   EXPECT_EQ(sim.v(sim.v.size() - 1), 0.0);
   EXPECT_EQ(sim.y(sim.y.size() - 1), sim.y(sim.y.size() - 2)) << "a stopped vehicle stays put";
   // The AD derivatives stay finite through the floors.
-  const mp::IdmJacobian j = mp::idm_residual_jacobian({c}, truth().vector(), {0, 1, 2, 3, 4},
-                                                      mp::IdmObjective::position);
-  EXPECT_TRUE(j.jacobian.allFinite());
+  mp::IdmProblemOptions o;
+  o.start = truth();
+  const mp::IdmProblem ip = mp::idm_problem({c}, o);
+  Eigen::VectorXd r;
+  Eigen::MatrixXd J;
+  ip.problem.evaluate(truth().vector(), r, &J);
+  EXPECT_TRUE(J.allFinite());
 }
 
 TEST(IdmSimulation, FreeRoadWithoutLeaderUsesOnlyTheFreeTerm) {
@@ -167,14 +171,17 @@ TEST(IdmProblem, DerivativeCheckPassesAtTheStartForEveryObjective) {
     mp::IdmProblemOptions o;
     o.objective = objective;
     const mp::IdmProblem ip = mp::idm_problem(cases, o);
-    EXPECT_EQ(ip.problem.num_variables(), 5);
-    const auto report = mast::solvers::check_derivatives(ip.problem, ip.problem.initial_point());
+    EXPECT_EQ(ip.problem.num_parameters(), 5);
+    const auto report = mast::solvers::check_jacobians(ip.problem, ip.problem.initial_point());
     EXPECT_TRUE(report.ok()) << mp::to_string(objective) << ": " << report.to_string();
-    EXPECT_GT(report.entries_checked, 0);
+    EXPECT_EQ(report.entries_checked, 5 * ip.problem.num_residuals());
     // The scaling gives unit residual-Jacobian columns at the start.
-    const auto j = mp::idm_residual_jacobian(cases, ip.fixed, ip.free, objective);
-    for (Eigen::Index k = 0; k < j.jacobian.cols(); ++k)
-      EXPECT_NEAR(j.jacobian.col(k).norm() * ip.scale(k), 1.0, 1e-12) << mp::to_string(objective);
+    Eigen::VectorXd r;
+    Eigen::MatrixXd J;
+    ip.problem.evaluate(ip.problem.initial_point(), r, &J);
+    const Eigen::VectorXd scale = ip.problem.scale();
+    for (Eigen::Index k = 0; k < J.cols(); ++k)
+      EXPECT_NEAR(J.col(k).norm() * scale(k), 1.0, 1e-12) << mp::to_string(objective);
   }
 }
 
@@ -183,12 +190,14 @@ TEST(IdmProblem, ParameterSubsetAndRoundTrip) {
   o.free = {false, true, true, false, false};
   o.start.v0 = 30;
   const mp::IdmProblem ip = mp::idm_problem({small_case()}, o);
-  EXPECT_EQ(ip.problem.num_variables(), 2);
+  EXPECT_EQ(ip.problem.num_parameters(), 5);
+  EXPECT_EQ(ip.problem.fixed(), (std::vector<bool>{true, false, false, true, true}));
   EXPECT_EQ(ip.free, (std::vector<int>{mp::time_gap, mp::minimum_gap}));
-  const Eigen::VectorXd p = ip.parameters(ip.problem.initial_point());
-  EXPECT_NEAR(p(mp::desired_speed), 30.0, 0);
-  EXPECT_NEAR((p - o.start.vector()).norm(), 0.0, 1e-12);
-  EXPECT_TRUE(mast::solvers::check_derivatives(ip.problem, ip.problem.initial_point()).ok());
+  const Eigen::VectorXd p = ip.problem.initial_point();
+  EXPECT_EQ(p(mp::desired_speed), 30.0);
+  EXPECT_EQ(ip.problem.lower()(mp::desired_speed), 30.0);
+  EXPECT_EQ(p, o.start.vector());
+  EXPECT_TRUE(mast::solvers::check_jacobians(ip.problem, ip.problem.initial_point()).ok());
 }
 
 TEST(IdmProblem, BadCasesFailNamingTheCaseRowAndQuantity) {

@@ -10,7 +10,7 @@
 #include "mast/fitting/traffic/fit_lane_less.hpp"
 #include "mast/fitting/traffic/synthetic_traffic.hpp"
 #include "mast/problems/traffic/lane_less_identification.hpp"
-#include "mast/solvers/nlp/derivative_check.hpp"
+#include "mast/solvers/least_squares/jacobian_check.hpp"
 #include "tests/support/s3_scene.hpp"
 
 namespace {
@@ -65,8 +65,8 @@ TEST(LaneLessIdentification, ExactGradientMatchesFiniteDifferences) {
     const auto p = mast::problems::lane_less_identification_problem({syn.c}, setup);
     mast::solvers::DerivativeCheckOptions o;
     o.relative_tolerance = 1e-5;
-    o.absolute_tolerance = 1e-6 * std::max(1.0, p.problem.cost(p.problem.initial_point()));
-    const auto report = mast::solvers::check_derivatives(p.problem, p.problem.initial_point(), o);
+    o.absolute_tolerance = 1e-6;
+    const auto report = mast::solvers::check_jacobians(p.problem, p.problem.initial_point(), o);
     EXPECT_TRUE(report.ok()) << report.to_string();
     EXPECT_GT(report.entries_checked, 7);
   }
@@ -91,10 +91,10 @@ TEST(LaneLessIdentification, GradientMatchesFiniteDifferencesOnEveryDerivativePa
     setup.free.push_back(TrafficParameter::v_y0);
     const std::vector<mast::problems::IdentificationCase> used(cases.begin(), cases.begin() + n_cases);
     const auto p = mast::problems::lane_less_identification_problem(used, setup);
-    EXPECT_EQ(p.problem.num_variables(), states ? 9 + 3 * 20 : 9);
+    EXPECT_EQ(p.problem.num_parameters(), states ? 9 + 3 * 20 : 9);
     mast::solvers::DerivativeCheckOptions o;
-    o.absolute_tolerance = 1e-6 * std::max(1.0, p.problem.cost(p.problem.initial_point()));
-    const auto report = mast::solvers::check_derivatives(p.problem, p.problem.initial_point(), o);
+    o.absolute_tolerance = 1e-6;
+    const auto report = mast::solvers::check_jacobians(p.problem, p.problem.initial_point(), o);
     EXPECT_TRUE(report.ok()) << report.to_string();
   }
 }
@@ -108,7 +108,8 @@ TEST(LaneLessIdentification, RecoversTheParametersFromNoiseFreeData) {
   setup.fixed.gains.k_x = 0.3, setup.fixed.gains.b_x = 2.0, setup.fixed.gains.k_tilde = 0.1;
   setup.fixed.gains.m = 0.5, setup.fixed.weight_exponent = 1.5;
   mast::fitting::LaneLessFitOptions fo;
-  fo.solver_options.tolerance = 1e-12;
+  fo.solver_options.function_tolerance = 1e-14;
+  fo.solver_options.parameter_tolerance = 1e-14;
   const auto e = mast::fitting::fit_lane_less({syn.c}, setup, fo);
   ASSERT_TRUE(e.success()) << e.solve.message << " " << e.solve.solver_message;
   const auto truth = s3_options().gains;

@@ -57,8 +57,11 @@ fig.savefig(out / "dwell_time.png", dpi=130)
 config = pathlib.Path(mast.experiments_dir()) / "traffic_fit" / "fcdata_follower.toml"
 fit = mast.fit_traffic(config)
 for name, e in fit["outputs"]["estimate"].items():
-    flag = " (at its bound)" if e["at_bound"] else ""
-    print(f"{name:8s} = {e['value']:.4f} +- {e['stderr']:.4f} {e['unit']}{flag}")
+    # A parameter on a bound has no standard error; every flag is named (at_bound,
+    # null_direction, relative_stderr).
+    stderr = "n/a" if e["stderr"] is None else f"{e['stderr']:.4f}"
+    flag = "" if e["flag"] == "none" else f" ({e['flag']})"
+    print(f"{name:8s} = {e['value']:.4f} +- {stderr} {e['unit']}{flag}")
 
 # %% 4. The fitted model against the data, beside the IDM and constant velocity.
 p = fit["tables"]["predictions"]
