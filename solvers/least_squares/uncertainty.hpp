@@ -52,7 +52,8 @@ struct Uncertainty {
   Eigen::VectorXd stderrs;           ///< every entry: 0 fixed, NaN at a bound or when m <= p,
                                      ///< +inf along a null direction
   Eigen::MatrixXd covariance;        ///< every entry (zero rows and columns for fixed entries,
-                                     ///< NaN for entries at a bound or along a null direction)
+                                     ///< NaN for entries at a bound or tied to a direction of
+                                     ///< singular value below rank_tolerance)
   Eigen::MatrixXd correlation;       ///< identity on fixed entries, NaN where covariance is
   std::vector<bool> fixed;
   std::vector<ParameterFlag> flags;  ///< the first flag that applies, in the order above
@@ -64,8 +65,9 @@ struct Uncertainty {
 };
 
 /// From residuals r and Jacobian J at estimate x (every entry of the problem), with the
-/// problem's bounds and fixed entries. `relative_check` lists entries tested for
-/// relative_stderr (empty: none). Throws std::invalid_argument for mismatched sizes.
+/// problem's bounds and fixed entries (empty lower or upper: unbounded). `relative_check` lists
+/// entries tested for relative_stderr (empty: none). Throws std::invalid_argument for
+/// mismatched sizes.
 Uncertainty gauss_newton_uncertainty(const Eigen::VectorXd& r, const Eigen::MatrixXd& J,
                                      const Eigen::VectorXd& x, const Eigen::VectorXd& lower,
                                      const Eigen::VectorXd& upper, const std::vector<bool>& relative_check,
