@@ -344,8 +344,10 @@ ProfileInterval profile_interval(const LeastSquaresProblem& problem, const Least
 
   Profiler profiler(problem, parameter, solve);
   std::string failure;
+  bool exhausted = false;
   const auto attempt = [&](double v, const Eigen::VectorXd& start, LeastSquaresResult& res) {
     if (profiler.solves >= options.max_solves) {
+      exhausted = true;
       failure = "more than " + std::to_string(options.max_solves) + " re-optimisations";
       return false;
     }
@@ -379,7 +381,12 @@ ProfileInterval profile_interval(const LeastSquaresProblem& problem, const Least
                   ": the interval does not close";
         return false;
       }
-      if (!attempt(v, inside_x, res)) return false;
+      if (!attempt(v, inside_x, res)) {
+        if (exhausted)
+          failure += "; the cost stays below the threshold out to '" + name + "' = " + value_text(inside) +
+                     ": the interval does not close";
+        return false;
+      }
       if (2 * res.cost > threshold) {
         outside = v;
         outside_cost = 2 * res.cost;
@@ -488,6 +495,9 @@ BootstrapResult parametric_bootstrap(const LeastSquaresProblem& problem, const L
   if (options.replicates < 1 || options.threads < 1 || !(options.z > 0))
     throw std::invalid_argument("parametric_bootstrap: replicates and threads must be at least 1, z positive");
   check_least_squares_solver(solve.solver);
+  if (!fit.success())
+    throw std::invalid_argument("parametric_bootstrap: the fit did not succeed (" +
+                                std::string(to_string(fit.status)) + ")");
 
   const Uncertainty gn = gauss_newton_uncertainty(problem, fit.x, {});
   if (!std::isfinite(gn.residual_scale))
