@@ -254,23 +254,26 @@ class Profiler {
       }
       offset += size;
     }
-    const Eigen::VectorXd lo = problem.lower(), up = problem.upper();
-    lower_ = lo.segment(block_offset_, blocks[block_].initial.size());
-    upper_ = up.segment(block_offset_, blocks[block_].initial.size());
+    all_lower_ = problem.lower();
+    all_upper_ = problem.upper();
+    lower_ = all_lower_.segment(block_offset_, blocks[block_].initial.size());
+    upper_ = all_upper_.segment(block_offset_, blocks[block_].initial.size());
   }
 
-  /// Minimises with the entry at v from `start` (every entry); false if the solve failed.
+  /// Minimises with the entry at v, the others starting from `start` (every entry).
   LeastSquaresResult solve(double v, const Eigen::VectorXd& start) {
     const auto& blocks = problem_.parameter_blocks();
     Eigen::VectorXd lo = lower_, up = upper_;
     lo[local_] = up[local_] = v;
-    const std::string& name = blocks[block_].name;
-    // Bounds first: the initial point is checked against them when the problem is validated.
+    const std::string name = blocks[block_].name;
     problem_.set_bounds(name, lo, up);
+    // A back-end's optimum may sit an ulp outside a bound after unscaling; validation would
+    // reject it as a start.
+    const Eigen::VectorXd inside = start.cwiseMax(all_lower_).cwiseMin(all_upper_);
     int offset = 0;
     for (const ParameterBlock& b : blocks) {
       const auto size = b.initial.size();
-      Eigen::VectorXd initial = start.segment(offset, size);
+      Eigen::VectorXd initial = inside.segment(offset, size);
       if (b.name == name) initial[local_] = v;
       problem_.set_initial(b.name, initial);
       offset += static_cast<int>(size);
@@ -286,7 +289,7 @@ class Profiler {
   LeastSquaresOptions solve_;
   std::size_t block_ = 0;
   int local_ = 0, block_offset_ = 0;
-  Eigen::VectorXd lower_, upper_;
+  Eigen::VectorXd all_lower_, all_upper_, lower_, upper_;
 };
 
 std::string value_text(double v) {
@@ -515,9 +518,10 @@ BootstrapResult parametric_bootstrap(const LeastSquaresProblem& problem, const L
 
   LeastSquaresProblem start = problem;
   {
+    const Eigen::VectorXd x_hat = fit.x.cwiseMax(problem.lower()).cwiseMin(problem.upper());
     int offset = 0;
     for (const ParameterBlock& b : problem.parameter_blocks()) {
-      start.set_initial(b.name, fit.x.segment(offset, b.initial.size()));
+      start.set_initial(b.name, x_hat.segment(offset, b.initial.size()));
       offset += static_cast<int>(b.initial.size());
     }
   }
