@@ -58,6 +58,9 @@ Uncertainty gauss_newton(const Eigen::VectorXd& r, const Eigen::MatrixXd& J, con
     throw std::invalid_argument(
         "gauss_newton_uncertainty: rank_tolerance, near_null_tolerance, null_component and bound_tolerance "
         "must be non-negative");
+  // NaN would leave the SVD's iteration without a meaning (or an end).
+  if (!r.allFinite() || !J.allFinite() || !x.allFinite())
+    throw std::invalid_argument("gauss_newton_uncertainty: the residuals, Jacobian or estimate have non-finite entries");
   const Eigen::VectorXd lower = lower_in.size() ? lower_in : Eigen::VectorXd::Constant(n, -kInf);
   const Eigen::VectorXd upper = upper_in.size() ? upper_in : Eigen::VectorXd::Constant(n, kInf);
 
