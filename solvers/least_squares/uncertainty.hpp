@@ -67,7 +67,7 @@ struct Uncertainty {
 /// From residuals r and Jacobian J at estimate x (every entry of the problem), with the
 /// problem's bounds and fixed entries (empty lower or upper: unbounded). `relative_check` lists
 /// entries tested for relative_stderr (empty: none). Throws std::invalid_argument for
-/// mismatched sizes.
+/// mismatched sizes and for non-finite residuals, Jacobian or estimate.
 Uncertainty gauss_newton_uncertainty(const Eigen::VectorXd& r, const Eigen::MatrixXd& J,
                                      const Eigen::VectorXd& x, const Eigen::VectorXd& lower,
                                      const Eigen::VectorXd& upper, const std::vector<bool>& relative_check,
@@ -106,6 +106,10 @@ ProfileInterval profile_interval(const LeastSquaresProblem& problem, const Least
 /// the number of threads.
 struct BootstrapOptions {
   int replicates = 200;
+  /// Replicate b draws its errors, in residual order, as Box-Muller pairs (cosine first) of
+  /// uniforms u = (w >> 11) 2^-53 (the first of a pair as 1 - u) from a splitmix64 stream whose
+  /// state starts at splitmix64(seed) ^ (b * 0xD1B54A32D192ED03) and is advanced once: integer
+  /// arithmetic only, so the draws are the same for every standard library and thread count.
   std::uint64_t seed = 1;
   int threads = 1;
   double z = 1.959963984540054;

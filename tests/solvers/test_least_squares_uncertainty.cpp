@@ -6,7 +6,9 @@
 
 #include <Eigen/QR>
 #include <cmath>
+#include <cstdint>
 #include <limits>
+#include <numbers>
 #include <string>
 #include <vector>
 
@@ -310,6 +312,9 @@ TEST(UncertaintyGaussNewton, MismatchedSizesAreRejected) {
   EXPECT_THROW(gauss_newton_uncertainty(r, J, Eigen::VectorXd::Zero(3), {}, {}, {}), std::invalid_argument);
   EXPECT_THROW(gauss_newton_uncertainty(r, J, x, Eigen::VectorXd::Zero(3), {}, {}), std::invalid_argument);
   EXPECT_THROW(gauss_newton_uncertainty(r, J, x, {}, {}, {true}), std::invalid_argument);
+  Eigen::MatrixXd nan = J;
+  nan(2, 1) = std::numeric_limits<double>::quiet_NaN();
+  EXPECT_THROW(gauss_newton_uncertainty(r, nan, x, {}, {}, {}), std::invalid_argument);
   try {
     gauss_newton_uncertainty(r, J, x, {}, Eigen::VectorXd::Zero(1), {});
     FAIL();
@@ -463,6 +468,41 @@ TEST(ProfileInterval, FailsClearlyWhenOutOfSolves) {
   EXPECT_THROW(profile_interval(problem, fit, 3), std::invalid_argument);
 }
 
+TEST(ProfileInterval, UnidentifiedEntryNeverCloses) {
+  // a and b only enter as a + b: the cost stays at its minimum however far a goes.
+  const SumOnly model;
+  LeastSquaresProblem problem;
+  problem.add_parameters({"p", Eigen::Vector3d(1.0, 0.0, 0.0), {}, {}, {}, {"a", "b", "c"}});
+  problem.add_residuals(function_residuals("data", {"p"}, 25,
+                                           [&model](Blocks x, Eigen::Ref<Eigen::VectorXd> r,
+                                                    std::vector<Eigen::MatrixXd>* jac) {
+                                             r = model.J * x[0] - model.y;
+                                             if (jac) (*jac)[0] = model.J;
+                                           }));
+  const LeastSquaresResult fit = solved(problem);
+  ProfileOptions few;
+  few.max_solves = 20;
+  const ProfileInterval pi = profile_interval(problem, fit, 0, {}, few);
+  EXPECT_FALSE(pi.success);
+  EXPECT_EQ(pi.solves, 20);
+  EXPECT_NE(pi.message.find("does not close"), std::string::npos) << pi.message;
+  EXPECT_NE(pi.message.find("'a'"), std::string::npos) << pi.message;
+  // c is identified: its interval closes on both sides.
+  EXPECT_TRUE(profile_interval(problem, fit, 2).success);
+}
+
+TEST(ProfileInterval, FixedEntryIsItsValue) {
+  const Polynomial poly;
+  const LeastSquaresProblem problem =
+      polynomial_problem(poly, Eigen::Vector3d(-kInf, 2.0, -kInf), Eigen::Vector3d(kInf, 2.0, kInf));
+  const LeastSquaresResult fit = solved(problem);
+  const ProfileInterval pi = profile_interval(problem, fit, 1);
+  EXPECT_TRUE(pi.success);
+  EXPECT_EQ(pi.lower, 2.0);
+  EXPECT_EQ(pi.upper, 2.0);
+  EXPECT_EQ(pi.solves, 0);
+}
+
 // y = A exp(-k t) + noise. For a given k the amplitude is linear, so the profile
 // S(k) = sum y^2 - (sum y e^{-kt})^2 / sum e^{-2kt} is known in closed form.
 struct Decay {
@@ -548,6 +588,50 @@ TEST(ParametricBootstrap, SameEstimatesOnOneAndTwoThreads) {
   BootstrapOptions other = one;
   other.seed = 8;
   EXPECT_FALSE(parametric_bootstrap(problem, fit, {}, other).estimates == a.estimates);
+}
+
+// The documented generator, written out again: splitmix64 streams and Box-Muller pairs.
+std::uint64_t splitmix(std::uint64_t& state) {
+  std::uint64_t z = state += 0x9E3779B97F4A7C15ULL;
+  z = (z ^ (z >> 30)) * 0xBF58476D1CE4E5B9ULL;
+  z = (z ^ (z >> 27)) * 0x94D049BB133111EBULL;
+  return z ^ (z >> 31);
+}
+Eigen::VectorXd documented_normals(std::uint64_t seed, std::uint64_t replicate, int n) {
+  std::uint64_t state = splitmix(seed) ^ (replicate * 0xD1B54A32D192ED03ULL);
+  splitmix(state);
+  Eigen::VectorXd e(n);
+  for (int i = 0; i < n; i += 2) {
+    const double u1 = 1.0 - static_cast<double>(splitmix(state) >> 11) * 0x1.0p-53;
+    const double u2 = static_cast<double>(splitmix(state) >> 11) * 0x1.0p-53;
+    const double radius = std::sqrt(-2.0 * std::log(u1)), angle = 2.0 * std::numbers::pi * u2;
+    e[i] = radius * std::cos(angle);
+    if (i + 1 < n) e[i + 1] = radius * std::sin(angle);
+  }
+  return e;
+}
+
+TEST(ParametricBootstrap, ReplicatesFollowTheDocumentedGenerator) {
+  // For a linear model the replicate's estimate is x_hat - (X^T X)^-1 X^T s e_b exactly.
+  const Polynomial poly;
+  const LeastSquaresProblem problem = polynomial_problem(poly);
+  const LeastSquaresResult fit = solved(problem);
+  const LinearTruth truth = linear_truth(poly.design(), poly.data());
+  BootstrapOptions options;
+  options.replicates = 3;
+  options.seed = 12345;
+  // Solved tightly: a replicate from another stream would differ by about one standard error.
+  LeastSquaresOptions tight;
+  tight.function_tolerance = tight.parameter_tolerance = 1e-15;
+  tight.gradient_tolerance = 1e-15;
+  const BootstrapResult boot = parametric_bootstrap(problem, fit, tight, options);
+  ASSERT_EQ(boot.succeeded, 3);
+  const Eigen::HouseholderQR<Eigen::MatrixXd> qr(poly.design());
+  for (int b = 0; b < 3; ++b) {
+    const Eigen::VectorXd e = documented_normals(12345, static_cast<std::uint64_t>(b), 30);
+    const Eigen::VectorXd want = fit.x - qr.solve(truth.s * e);
+    for (int j = 0; j < 3; ++j) EXPECT_NEAR(boot.estimates(b, j), want[j], 1e-6 * truth.stderrs[j]) << b << " " << j;
+  }
 }
 
 TEST(ParametricBootstrap, LinearModelSpreadMatchesGaussNewton) {
