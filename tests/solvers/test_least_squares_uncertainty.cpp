@@ -683,6 +683,29 @@ TEST(ParametricBootstrap, ExistingResidualOffsetIsAccountedFor) {
   EXPECT_GT((a.estimates.row(0).transpose() - fit_offset.x).norm(), 1e-4);
 }
 
+TEST(ParametricBootstrap, OtherBackEndsRunSeriallyWithTheSameReplicates) {
+  const Polynomial poly;
+  const LeastSquaresProblem problem = polynomial_problem(poly);
+  LeastSquaresOptions ipopt;
+  ipopt.solver = "ipopt";
+  const LeastSquaresResult fit = solve_least_squares(problem, ipopt);
+  ASSERT_TRUE(fit.success()) << fit.solver_message << " " << fit.message;
+  BootstrapOptions one;
+  one.replicates = 6;
+  BootstrapOptions two = one;
+  two.threads = 2;
+  const BootstrapResult a = parametric_bootstrap(problem, fit, ipopt, one);
+  const BootstrapResult b = parametric_bootstrap(problem, fit, ipopt, two);
+  ASSERT_EQ(a.succeeded, 6);
+  EXPECT_TRUE(a.estimates == b.estimates);
+  // The same synthetic data sets as through Ceres, so the same estimates to the solvers' accuracy.
+  const BootstrapResult c = parametric_bootstrap(problem, solved(problem), {}, one);
+  ASSERT_EQ(c.succeeded, 6);
+  const LinearTruth truth = linear_truth(poly.design(), poly.data());
+  for (int j = 0; j < 3; ++j)
+    EXPECT_LT((a.estimates.col(j) - c.estimates.col(j)).cwiseAbs().maxCoeff(), 1e-3 * truth.stderrs[j]) << j;
+}
+
 TEST(ParametricBootstrap, RejectsBadOptions) {
   const Polynomial poly;
   const LeastSquaresProblem problem = polynomial_problem(poly);
