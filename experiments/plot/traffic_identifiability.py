@@ -1,5 +1,6 @@
-"""Figure of a traffic_identifiability run: every seed's estimate with its 2-sigma interval,
-per parameter, against the true value (intervals that miss the truth in red)."""
+"""Figure of a traffic_identifiability run: every seed's estimate with its 2-sigma interval
+(Gauss-Newton, or profile likelihood, which may be asymmetric), per parameter, against the true
+value (intervals that miss the truth in red)."""
 from plot_common import folder_argument, plt, read_csv, save
 
 
@@ -13,10 +14,12 @@ def main():
         idx = [i for i, v in enumerate(e["parameter"]) if v == name and e["status"][i] == "ok"]
         for i in idx:
             inside = e["inside_2sigma"][i] == 1
-            ax.errorbar(e["seed"][i], e["estimate"][i], yerr=2 * e["stderr"][i], fmt="o", ms=3,
+            below, above = e["estimate"][i] - e["lower"][i], e["upper"][i] - e["estimate"][i]
+            ax.errorbar(e["seed"][i], e["estimate"][i], yerr=[[below], [above]], fmt="o", ms=3,
                         color="C0" if inside else "C3", lw=0.8)
         ax.axhline(e["truth"][idx[0]] if idx else 0, color="k", lw=1)
-        ax.set_ylabel(name)
+        kind = e["interval"][idx[0]] if idx else ""
+        ax.set_ylabel(f"{name}\n({kind.replace('_', '-')})" if kind else name)
     axes[-1][0].set_xlabel("seed")
     axes[0][0].set_title("estimates with 2-sigma intervals (red: the interval misses the truth, black)")
     save(fig, folder, "estimates.png")

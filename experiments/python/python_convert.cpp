@@ -29,7 +29,11 @@ py::array_t<double> to_numpy(const Eigen::MatrixXd& m) {
   return out;
 }
 
-py::dict result_dict(const solvers::Result& r) {
+namespace {
+
+// The fields the NLP and least-squares results share.
+template <class R>
+py::dict common_result_fields(const R& r) {
   py::dict d;
   d["status"] = std::string(solvers::to_string(r.status));
   d["success"] = r.success();
@@ -38,29 +42,27 @@ py::dict result_dict(const solvers::Result& r) {
   d["solver_message"] = r.solver_message;
   d["message"] = r.message;
   d["x"] = to_numpy(r.x);
-  d["f"] = r.f;
-  d["max_violation"] = r.max_violation;
-  d["worst_constraint"] = r.worst_constraint;
   d["iterations"] = r.iterations;
-  d["evaluations"] = r.evaluations;
   d["wall_time_s"] = r.wall_time_s;
   return d;
 }
 
+}  // namespace
+
+py::dict result_dict(const solvers::Result& r) {
+  py::dict d = common_result_fields(r);
+  d["f"] = r.f;
+  d["max_violation"] = r.max_violation;
+  d["worst_constraint"] = r.worst_constraint;
+  d["evaluations"] = r.evaluations;
+  return d;
+}
+
 py::dict result_dict(const solvers::LeastSquaresResult& r) {
-  py::dict d;
-  d["status"] = std::string(solvers::to_string(r.status));
-  d["success"] = r.success();
-  d["solver"] = r.solver;
-  d["solver_code"] = r.solver_code;
-  d["solver_message"] = r.solver_message;
-  d["message"] = r.message;
-  d["x"] = to_numpy(r.x);
+  py::dict d = common_result_fields(r);
   d["cost"] = r.cost;
-  d["iterations"] = r.iterations;
   d["residual_evaluations"] = r.residual_evaluations;
   d["jacobian_evaluations"] = r.jacobian_evaluations;
-  d["wall_time_s"] = r.wall_time_s;
   return d;
 }
 

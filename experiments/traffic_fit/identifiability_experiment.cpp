@@ -58,6 +58,7 @@ class IdentifiabilityExperiment : public Experiment {
                     sum_se = Eigen::VectorXd::Zero(nf), sum_sq = Eigen::VectorXd::Zero(nf);
     int solved = 0, failed = 0;
     long evaluations = 0, profile_solves = 0;
+    std::vector<std::string> profile_failures;
     fitting::LaneLessFitOptions fo;
     fo.solver = s_.solver;
     Progress progress = Progress::on_stderr(static_cast<std::size_t>(s_.seeds), "identifiability fits");
@@ -77,9 +78,15 @@ class IdentifiabilityExperiment : public Experiment {
         if (!s_.profile[static_cast<std::size_t>(q)]) continue;
         solvers::ProfileOptions po;
         po.z = 2;
-        const solvers::ProfileInterval pi = fitting::lane_less_profile({syn.c}, s_.setup, e, static_cast<int>(q), fo, po);
+        po.relative_accuracy = 1e-2;  // each end to 1 % of a standard error: plenty for coverage
+        // Far out along a flat profile a re-optimisation can crawl; one cut short on 50
+        // iterations widens the interval over its value instead of deciding it.
+        fitting::LaneLessFitOptions pfo = fo;
+        pfo.solver_options.max_iterations = 50;
+        const solvers::ProfileInterval pi = fitting::lane_less_profile({syn.c}, s_.setup, e, static_cast<int>(q), pfo, po);
         profile_solves += pi.solves;
         ok = ok && pi.success;
+        if (!pi.success) profile_failures.push_back("seed " + std::to_string(noise.seed) + ": " + pi.message);
         lower[static_cast<std::size_t>(q)] = pi.lower, upper[static_cast<std::size_t>(q)] = pi.upper;
       }
       ok ? ++solved : ++failed;
@@ -124,10 +131,11 @@ class IdentifiabilityExperiment : public Experiment {
     out["failed"] = failed;
     out["evaluations"] = evaluations;
     out["profile_solves"] = profile_solves;
+    out["profile_failures"] = profile_failures;
     std::ostringstream md;
     md << "# Identifiability: " << s_.seeds << " seeds, noise " << s_.noise.noise_x << " m across, "
-       << s_.noise.noise_y << " m along\n\n| parameter | truth | coverage of 2 sigma | bias | mean stderr | bias / stderr | RMSE |\n"
-          "|---|---|---|---|---|---|---|\n";
+       << s_.noise.noise_y << " m along\n\n| parameter | interval | truth | coverage of 2 sigma | bias | mean stderr | bias / stderr | RMSE |\n"
+          "|---|---|---|---|---|---|---|---|\n";
     for (auto it = per.begin(); it != per.end(); ++it) {
       const auto& j = it.value();
       char line[256];

@@ -245,14 +245,7 @@ LeastSquaresResult ceres_solve(const LeastSquaresProblem& p, const Eigen::Vector
       Eigen::VectorXd r;
       Eigen::MatrixXd J;
       p.evaluate(x, r, &J);
-      Eigen::VectorXd w(r.size());
-      Eigen::Index k = 0;
-      double rho[3] = {0, 0, 0};
-      for (const auto& res : p.residual_blocks())
-        for (int i = 0; i < res.block->rows(); ++i, ++k) {
-          res.loss.evaluate(r(k) * r(k), rho);
-          w(k) = rho[1];
-        }
+      const Eigen::VectorXd w = p.loss_weights(r);
       const double cost = p.cost_of_residuals(r);
       for (Eigen::Index i = 0; i < n; ++i) {
         if (!held[static_cast<std::size_t>(i)]) continue;

@@ -155,25 +155,19 @@ Eigen::VectorXd LeastSquaresProblem::initial_point() const {
   return x;
 }
 
-Eigen::VectorXd LeastSquaresProblem::lower() const {
+Eigen::VectorXd LeastSquaresProblem::flat_bounds(bool upper) const {
   Eigen::VectorXd x(num_parameters());
   Eigen::Index o = 0;
   for (const ParameterBlock& b : parameters_) {
     const Eigen::Index n = b.initial.size();
-    x.segment(o, n) = or_constant(b.lower, n, -kInf), o += n;
+    x.segment(o, n) = upper ? or_constant(b.upper, n, kInf) : or_constant(b.lower, n, -kInf);
+    o += n;
   }
   return x;
 }
 
-Eigen::VectorXd LeastSquaresProblem::upper() const {
-  Eigen::VectorXd x(num_parameters());
-  Eigen::Index o = 0;
-  for (const ParameterBlock& b : parameters_) {
-    const Eigen::Index n = b.initial.size();
-    x.segment(o, n) = or_constant(b.upper, n, kInf), o += n;
-  }
-  return x;
-}
+Eigen::VectorXd LeastSquaresProblem::lower() const { return flat_bounds(false); }
+Eigen::VectorXd LeastSquaresProblem::upper() const { return flat_bounds(true); }
 
 std::vector<bool> LeastSquaresProblem::fixed() const {
   const Eigen::VectorXd lo = lower(), hi = upper();
@@ -254,6 +248,18 @@ double LeastSquaresProblem::cost_of_residuals(const Eigen::VectorXd& r) const {
   return 0.5 * sum;
 }
 
+Eigen::VectorXd LeastSquaresProblem::loss_weights(const Eigen::VectorXd& r) const {
+  Eigen::VectorXd w(r.size());
+  Eigen::Index row = 0;
+  double rho[3] = {0, 0, 0};
+  for (const Residuals& res : residuals_)
+    for (int i = 0; i < res.block->rows(); ++i, ++row) {
+      res.loss.evaluate(r(row) * r(row), rho);
+      w(row) = rho[1];
+    }
+  return w;
+}
+
 double LeastSquaresProblem::cost(const Eigen::VectorXd& x) const {
   Eigen::VectorXd r;
   evaluate(x, r);
@@ -323,14 +329,7 @@ class HalfSumOfSquares final : public CostTerm {
     if (has_cache_ && z_ == x[0]) return;
     p_.evaluate(scale_.cwiseProduct(x[0]), r_, &J_);
     J_ = J_ * scale_.asDiagonal();
-    weights_.resize(r_.size());
-    Eigen::Index row = 0;
-    double rho[3] = {0, 0, 0};
-    for (const auto& res : p_.residual_blocks())
-      for (int i = 0; i < res.block->rows(); ++i, ++row) {
-        res.loss.evaluate(r_(row) * r_(row), rho);
-        weights_(row) = rho[1];
-      }
+    weights_ = p_.loss_weights(r_);
     z_ = x[0];
     has_cache_ = true;
   }

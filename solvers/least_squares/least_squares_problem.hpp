@@ -114,6 +114,9 @@ class LeastSquaresProblem {
   double cost(const Eigen::VectorXd& x) const;
   /// (1/2) sum rho(r_i^2) of given residuals, with this problem's losses.
   double cost_of_residuals(const Eigen::VectorXd& r) const;
+  /// rho'(r_i^2) of given residuals (1 without a robust loss): the weights of the Gauss-Newton
+  /// model J^T diag(w) J and of the gradient J^T diag(w) r.
+  Eigen::VectorXd loss_weights(const Eigen::VectorXd& r) const;
 
   /// The same problem seen by the NLP layer: one variable block "scaled_parameters" (x = scale
   /// .* z), one cost term "half_sum_of_squares" with the exact gradient and the Gauss-Newton
@@ -124,6 +127,7 @@ class LeastSquaresProblem {
 
  private:
   std::size_t block_index(std::string_view name) const;  // throws for an unknown name
+  Eigen::VectorXd flat_bounds(bool upper) const;
   std::vector<ParameterBlock> parameters_;
   std::vector<Residuals> residuals_;
   Eigen::VectorXd offset_;

@@ -351,6 +351,11 @@ ProfileInterval profile_interval(const LeastSquaresProblem& problem, const Least
   Profiler profiler(problem, parameter, solve);
   std::string failure;
   bool exhausted = false;
+  // A re-optimisation stopped on its budget above the threshold decides nothing at its value:
+  // the interval is then widened over that value (open at the bound when stepping out), never
+  // shortened, and the note says so.
+  bool unresolved = false;
+  std::string note;
   const auto attempt = [&](double v, const Eigen::VectorXd& start, LeastSquaresResult& res) {
     if (profiler.solves >= options.max_solves) {
       exhausted = true;
@@ -358,7 +363,13 @@ ProfileInterval profile_interval(const LeastSquaresProblem& problem, const Least
       return false;
     }
     res = profiler.solve(v, start);
-    if (!res.success()) {
+    // A re-optimisation cut short still proves that v lies inside the interval when the point it
+    // reached is below the threshold (the minimum over the others is lower still); above it,
+    // it proves nothing.
+    const bool proves_inside = res.x.size() == fit.x.size() && std::isfinite(res.cost) && 2 * res.cost <= threshold;
+    unresolved = !res.success() && !proves_inside && res.status != Status::failed &&
+                 res.status != Status::invalid_problem && res.status != Status::numerical_error;
+    if (!res.success() && !proves_inside) {
       failure = "the re-optimisation with '" + name + "' = " + value_text(v) + " failed (" +
                 std::string(to_string(res.status)) + (res.solver_message.empty() ? "" : ": " + res.solver_message) +
                 (res.message.empty() ? "" : "; " + res.message) + ")";
@@ -388,6 +399,13 @@ ProfileInterval profile_interval(const LeastSquaresProblem& problem, const Least
         return false;
       }
       if (!attempt(v, inside_x, res)) {
+        if (unresolved && !exhausted) {
+          note += (note.empty() ? "" : "; ") + std::string("not resolved beyond '") + name + "' = " + value_text(inside) +
+                  " (" + std::string(to_string(res.status)) + " at " + value_text(v) + "): open at the bound";
+          end = bound;
+          open = true;
+          return true;
+        }
         if (exhausted)
           failure += "; the cost stays below the threshold out to '" + name + "' = " + value_text(inside) +
                      ": the interval does not close";
@@ -408,9 +426,21 @@ ProfileInterval profile_interval(const LeastSquaresProblem& problem, const Least
       }
       step *= 2;
     }
+    // Safeguarded false position on S(v) - threshold (S is smooth, so the interpolated point is
+    // close to the crossing; clamping it into the middle 80 % of the bracket keeps the bracket
+    // shrinking), until the bracket is below the accuracy or S is at the threshold to 1e-3 of
+    // the threshold's rise over S_min.
+    const double close = 1e-3 * (threshold - 2 * fit.cost);
     while (std::abs(outside - inside) > accuracy) {
-      const double v = 0.5 * (inside + outside);
-      if (!attempt(v, inside_x, res)) return false;
+      const double w = std::clamp((threshold - inside_cost) / (outside_cost - inside_cost), 0.1, 0.9);
+      const double v = inside + w * (outside - inside);
+      if (!attempt(v, inside_x, res)) {
+        if (!unresolved || exhausted) return false;
+        note += (note.empty() ? "" : "; ") + std::string("'") + name + "' = " + value_text(v) + " not resolved (" +
+                std::string(to_string(res.status)) + "): counted inside";
+        inside = v;
+        continue;
+      }
       if (2 * res.cost > threshold) {
         outside = v;
         outside_cost = 2 * res.cost;
@@ -419,6 +449,7 @@ ProfileInterval profile_interval(const LeastSquaresProblem& problem, const Least
         inside_cost = 2 * res.cost;
         inside_x = res.x;
       }
+      if (std::abs(2 * res.cost - threshold) <= close) break;
     }
     // The crossing inside the last bracket, by linear interpolation of S.
     const double t = std::clamp((threshold - inside_cost) / (outside_cost - inside_cost), 0.0, 1.0);
@@ -435,6 +466,7 @@ ProfileInterval profile_interval(const LeastSquaresProblem& problem, const Least
     return out;
   }
   out.success = true;
+  out.message = note;
   return out;
 }
 

@@ -88,7 +88,11 @@ struct ProfileInterval {
   double estimate = 0, lower = 0, upper = 0;
   bool lower_open = false, upper_open = false;  ///< the bound was reached within the level
   int solves = 0;                               ///< re-optimisations
-  bool success = false;                         ///< every re-optimisation succeeded
+  bool success = false;                         ///< every re-optimisation succeeded, or, cut short
+                                                ///< on its budget, either reached a point below
+                                                ///< the threshold or decided nothing: then the
+                                                ///< interval is widened over it (open at the
+                                                ///< bound when stepping out) and `message` says so
   std::string message;
 };
 struct ProfileOptions {

@@ -14,6 +14,7 @@
 #include "mast/common/csv_table.hpp"
 #include "mast/experiments/config/config_table.hpp"
 #include "mast/experiments/traffic_fit/traffic_fit_config.hpp"
+#include "mast/experiments/traffic_fit/traffic_fit_kinds.hpp"
 #include "mast/solvers/least_squares/jacobian_check.hpp"
 #include "tests/support/run_mast.hpp"
 #include "tests/support/shipped_config_run.hpp"
@@ -171,6 +172,31 @@ TEST(TrafficFitDerivatives, ExactGradientMatchesFiniteDifferencesOnEveryShippedC
   EXPECT_EQ(checked, 4);  // fcdata_follower and songdo_intersection, each twice
 }
 
+// Ceres (the default) and Ipopt (Gauss-Newton through the NLP interface) reach the same
+// optimum on both shipped real-data fits: the lane-less estimates and the IDM baseline's.
+TEST(TrafficFitSolvers, CeresAndIpoptAgreeOnTheShippedFits) {
+  for (const char* name : {"fcdata_follower", "songdo_intersection"}) {
+    const auto ceres = mast::experiments::run_traffic_fit(config(name), "", "", nullptr, "ceres");
+    const auto ipopt = mast::experiments::run_traffic_fit(config(name), "", "", nullptr, "ipopt");
+    SCOPED_TRACE(name);
+    ASSERT_TRUE(ceres.success && ipopt.success);
+    const auto &a = ceres.outputs, &b = ipopt.outputs;
+    EXPECT_EQ(a["status"], "solved");
+    EXPECT_EQ(b["status"], "solved");
+    for (auto it = a["estimate"].begin(); it != a["estimate"].end(); ++it) {
+      const double x = it.value()["value"].get<double>(), y = b["estimate"][it.key()]["value"].get<double>();
+      EXPECT_NEAR(x, y, 1e-4 * std::max(1.0, std::abs(x))) << it.key();
+      EXPECT_EQ(it.value()["flag"], b["estimate"][it.key()]["flag"]) << it.key();
+    }
+    EXPECT_NEAR(a["compare_solver"]["cost_main"].get<double>(), b["compare_solver"]["cost_main"].get<double>(),
+                1e-7 * a["compare_solver"]["cost_main"].get<double>());
+    for (const char* p : {"v0_mps", "T_s", "s0_m", "a_mps2", "b_mps2"}) {
+      const double x = a["idm"][p].get<double>(), y = b["idm"][p].get<double>();
+      EXPECT_NEAR(x, y, 1e-3 * std::max(1.0, std::abs(x))) << "IDM " << p;
+    }
+  }
+}
+
 TEST_F(TrafficFitRun, IdentifiabilityCoversTheTruthAndIsUnbiased) {
   // 50 seeds (the acceptance's count) by default; the sanitizer leg runs fewer.
   const char* env = std::getenv("MAST_TRAFFIC_FIT_SEEDS");
@@ -186,7 +212,7 @@ TEST_F(TrafficFitRun, IdentifiabilityCoversTheTruthAndIsUnbiased) {
   EXPECT_EQ(o["parameters"].size(), 5u);
   // One row per seed and parameter, the parameter and the fit's status as text.
   const auto t = mast::common::CsvTable::parse(slurp(dir_ / "out" / "estimates.csv"), "estimates.csv",
-                                               {"parameter", "status"});
+                                               {"parameter", "interval", "status"});
   ASSERT_EQ(t.rows(), static_cast<std::size_t>(5 * seeds));
   std::set<std::string> names;
   for (std::size_t r = 0; r < t.rows(); ++r) {
@@ -197,11 +223,16 @@ TEST_F(TrafficFitRun, IdentifiabilityCoversTheTruthAndIsUnbiased) {
   for (auto it = o["parameters"].begin(); it != o["parameters"].end(); ++it) want.insert(it.key());
   EXPECT_EQ(names, want);
   if (seeds < 50) return;  // the sanitizer leg checks memory and behaviour, not statistics
-  EXPECT_GE(o["coverage_2sigma"].get<double>(), 0.85);
+  EXPECT_GE(o["coverage_2sigma"].get<double>(), 0.9);
   EXPECT_TRUE(o["bias_below_one_stderr"].get<bool>());
-  // Longitudinal gains are well identified: each covers at least 85 % on its own.
-  for (const char* p : {"k_y", "b_y", "g_y"})
-    EXPECT_GE(o["parameters"][p]["coverage_2sigma"].get<double>(), 0.85) << p;
+  // Every parameter's interval covers the truth in at least 90 % of the seeds: Gauss-Newton for
+  // the longitudinal gains, profile likelihood for the lateral ones (whose Gauss-Newton
+  // intervals cover 74-78 %).
+  for (auto it = o["parameters"].begin(); it != o["parameters"].end(); ++it)
+    EXPECT_GE(it.value()["coverage_2sigma"].get<double>(), 0.9) << it.key();
+  EXPECT_EQ(o["parameters"]["k_x"]["interval"], "profile");
+  EXPECT_EQ(o["parameters"]["k_y"]["interval"], "gauss_newton");
+  EXPECT_TRUE(o["profile_failures"].empty());
 }
 
 }  // namespace

@@ -4,6 +4,7 @@
 // (relative gap error against the published 11-29 % range of calibrated IDMs).
 #include <gtest/gtest.h>
 
+#include <atomic>
 #include <cmath>
 #include <cstdint>
 #include <cstdio>
@@ -12,6 +13,7 @@
 #include <sstream>
 #include <stdexcept>
 #include <string>
+#include <thread>
 
 #include "mast/fitting/traffic/idm_fit.hpp"
 #include "mast/solvers/least_squares/jacobian_check.hpp"
@@ -291,35 +293,63 @@ TEST(IdmFit, Veh24RelativeGapErrorIsInTheSensibleBand) {
   const mp::FollowerCase veh24 = read_fcdata(veh24_path(), "veh24");
   ASSERT_EQ(veh24.size(), 613u);
   EXPECT_NEAR(veh24.observed_gap(0), 23.410, 1e-9);
-  const mf::IdmEstimate ipopt = mf::calibrate_idm({veh24});
-  ASSERT_TRUE(ipopt.success()) << ipopt.solve.solver_message << " " << ipopt.solve.message;
-  print("veh24, ipopt", ipopt);
-  EXPECT_GT(ipopt.errors.relative_gap_error, 0.01);
-  EXPECT_LT(ipopt.errors.relative_gap_error, 0.35);
+  const mf::IdmEstimate fit = mf::calibrate_idm({veh24});
+  ASSERT_TRUE(fit.success()) << fit.solve.solver_message << " " << fit.solve.message;
+  // Converged (not merely acceptable), in a few dozen evaluations, with no flag.
+  EXPECT_EQ(fit.solve.status, mast::solvers::Status::solved);
+  EXPECT_LE(fit.solve.residual_evaluations, 90);
+  EXPECT_TRUE(fit.identifiable);
+  for (int j = 0; j < mp::kIdmParameters; ++j)
+    EXPECT_EQ(fit.uncertainty.flags[static_cast<std::size_t>(j)], mast::solvers::ParameterFlag::none) << j;
+  print("veh24, ceres", fit);
+  EXPECT_GT(fit.errors.relative_gap_error, 0.01);
+  EXPECT_LT(fit.errors.relative_gap_error, 0.35);
   mf::IdmFitOptions o;
   o.solver = "nlopt-bobyqa";
   const mf::IdmEstimate bobyqa = mf::calibrate_idm({veh24}, o);
   ASSERT_TRUE(bobyqa.success()) << bobyqa.solve.message;
   print("veh24, bobyqa", bobyqa);
-  EXPECT_NEAR(bobyqa.cost, ipopt.cost, 1e-3 * ipopt.cost);
+  EXPECT_NEAR(bobyqa.cost, fit.cost, 1e-3 * fit.cost);
   const mf::FollowerPrediction cv = mf::constant_velocity_prediction(veh24);
   std::printf("veh24, constant velocity: rms position %.3f m, rms gap %.3f m, relative gap error %.4f\n",
               cv.errors.rms_position, cv.errors.rms_gap, cv.errors.relative_gap_error);
-  EXPECT_GT(cv.errors.relative_gap_error, 2 * ipopt.errors.relative_gap_error);
+  EXPECT_GT(cv.errors.relative_gap_error, 2 * fit.errors.relative_gap_error);
   mf::IdmFitOptions g;
   g.objective = mp::IdmObjective::gap;
   const mf::IdmEstimate gap = mf::calibrate_idm({veh24}, g);
-  print("veh24, ipopt, gap objective", gap);
+  print("veh24, ceres, gap objective", gap);
   // With a leader on every row the gap residuals are the negated position residuals.
-  EXPECT_NEAR(gap.cost, ipopt.cost, 1e-9 * ipopt.cost);
+  EXPECT_NEAR(gap.cost, fit.cost, 1e-9 * fit.cost);
   // The log-gap fit puts T on its lower bound (0.1 s), where Ipopt's limited-memory iteration
   // creeps along the bound for its whole budget; BOBYQA ends there cleanly.
   g.objective = mp::IdmObjective::log_gap;
   g.solver = "nlopt-bobyqa";
   const mf::IdmEstimate log_gap = mf::calibrate_idm({veh24}, g);
   ASSERT_TRUE(log_gap.success()) << log_gap.solve.message;
+  EXPECT_TRUE(log_gap.at_bound[mp::time_gap]);  // T = 0.1 s, its lower bound: flagged
+  EXPECT_TRUE(std::isnan(log_gap.stderrs(mp::time_gap)));
   print("veh24, bobyqa, log-gap objective", log_gap);
   EXPECT_LT(log_gap.errors.relative_gap_error, 0.35);
+}
+
+// Ceres fits side by side in threads give the serial results bit for bit: veh24's 5 s windows,
+// each calibrated on its own, four threads at a time.
+TEST(IdmFit, ConcurrentCeresCalibrationsEqualSerialOnes) {
+  const std::vector<mp::FollowerCase> windows = mp::split_into_windows(read_fcdata(veh24_path(), "veh24"), 5.0);
+  std::vector<mf::IdmEstimate> serial, parallel(windows.size());
+  for (const mp::FollowerCase& w : windows) serial.push_back(mf::calibrate_idm({w}));
+  std::vector<std::thread> threads;
+  std::atomic<std::size_t> next{0};
+  for (int t = 0; t < 4; ++t)
+    threads.emplace_back([&] {
+      for (std::size_t k = next++; k < windows.size(); k = next++) parallel[k] = mf::calibrate_idm({windows[k]});
+    });
+  for (std::thread& t : threads) t.join();
+  for (std::size_t k = 0; k < windows.size(); ++k) {
+    EXPECT_EQ(serial[k].values, parallel[k].values) << windows[k].name;
+    EXPECT_EQ(serial[k].solve.residual_evaluations, parallel[k].solve.residual_evaluations) << windows[k].name;
+    EXPECT_EQ(serial[k].solve.status, parallel[k].solve.status) << windows[k].name;
+  }
 }
 
 // The baselines on the same windows: veh24 cut into 5 s windows, each predicted from its own
@@ -331,7 +361,7 @@ TEST(IdmFit, Veh24WindowsIdmBeatsConstantVelocity) {
   ASSERT_EQ(windows.size(), 13u);
   const mf::IdmEstimate idm = mf::calibrate_idm(windows);
   ASSERT_TRUE(idm.success()) << idm.solve.message;
-  print("veh24 in 5 s windows, ipopt", idm);
+  print("veh24 in 5 s windows, ceres", idm);
   mf::IdmFitOptions o;
   o.solver = "nlopt-bobyqa";
   const mf::IdmEstimate bobyqa = mf::calibrate_idm(windows, o);

@@ -563,6 +563,30 @@ TEST(ProfileInterval, ExponentialDecayRateIsSkewedTowardsFastDecay) {
   EXPECT_LT(k - pi.lower, kZ95 * u.stderrs[1]);
 }
 
+// Re-optimisations cut short on their budget (one iteration each) above the threshold decide
+// nothing: the interval is widened over them, never shortened, and the message says so.
+TEST(ProfileInterval, ReoptimisationsCutShortWidenTheInterval) {
+  const Decay decay;
+  LeastSquaresProblem problem;
+  problem.add_parameters({"decay", Eigen::Vector2d(1.0, 0.3), Eigen::Vector2d(-10.0, 0.0),
+                          Eigen::Vector2d(10.0, 5.0), {}, {"amplitude", "rate"}});
+  problem.add_residuals(autodiff_residuals("data", {{"decay", 2}}, 20, decay));
+  const LeastSquaresResult fit = solved(problem);
+  ASSERT_EQ(fit.x.size(), 2);
+  const double k = fit.x[1];
+  const double s_min = decay.profile(k);
+  const double level = s_min * (1 + kZ95 * kZ95 / (20 - 2));
+  const double lower = decay.crossing(k, k - 10, level), upper = decay.crossing(k, k + 10, level);
+  LeastSquaresOptions short_solves;
+  short_solves.max_iterations = 1;
+  const ProfileInterval pi = profile_interval(problem, fit, 1, short_solves);
+  ASSERT_TRUE(pi.success) << pi.message;
+  EXPECT_NE(pi.message.find("not resolved"), std::string::npos) << pi.message;
+  const double width = upper - lower;
+  EXPECT_LE(pi.lower, lower + 1e-3 * width);
+  EXPECT_GE(pi.upper, upper - 1e-3 * width);
+}
+
 // ---------------------------------------------------------------------------------------------
 // Parametric bootstrap
 
