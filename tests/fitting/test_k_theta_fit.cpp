@@ -49,6 +49,30 @@ TEST(KThetaFit, RecoversTheModelExactlyWithoutNoise) {
   EXPECT_LT(e.rmse, 1e-8);
 }
 
+// Ceres (the default) and Ipopt (Gauss-Newton through the NLP interface) reach the same optimum
+// on the logs the shipped configs fit (the identification manoeuvre, motion capture and GPS),
+// both axes, with the same standard errors. From motion capture nothing is flagged; from GPS
+// fixes (5 Hz, metre noise) the 20 ms attitude lag cannot be seen, and it ends on its 1 ms
+// lower bound, flagged.
+TEST(KThetaFit, CeresAndIpoptAgreeOnTheShippedLogs) {
+  for (const mf::Sensing sensing : {mf::Sensing::motion_capture, mf::Sensing::gps}) {
+    const auto log = mf::simulate_flight_log(mf::identification_manoeuvre(sensing));
+    for (const mp::KThetaAxisData* axis : {&log.x, &log.y}) {
+      const auto ceres = mf::fit_k_theta(*axis, "ceres"), ipopt = mf::fit_k_theta(*axis, "ipopt");
+      ASSERT_EQ(ceres.solve.status, mast::solvers::Status::solved) << ceres.solve.solver_message;
+      ASSERT_TRUE(ipopt.success()) << ipopt.solve.solver_message;
+      EXPECT_NEAR(ceres.k_theta, ipopt.k_theta, 1e-7 * ceres.k_theta);
+      EXPECT_NEAR(ceres.lag, ipopt.lag, 1e-7);  // s
+      EXPECT_NEAR(ceres.k_theta_stderr, ipopt.k_theta_stderr, 1e-4 * ceres.k_theta_stderr);
+      const bool gps = sensing == mf::Sensing::gps;
+      EXPECT_EQ(ceres.uncertainty.flags[mp::lag],
+                gps ? mast::solvers::ParameterFlag::at_bound : mast::solvers::ParameterFlag::none);
+      EXPECT_EQ(ipopt.uncertainty.flags[mp::lag], ceres.uncertainty.flags[mp::lag]);
+      EXPECT_EQ(ceres.uncertainty.flags[mp::k_theta], mast::solvers::ParameterFlag::none);
+    }
+  }
+}
+
 namespace {
 
 struct Coverage {
