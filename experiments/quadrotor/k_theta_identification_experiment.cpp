@@ -5,6 +5,7 @@
 #include <sstream>
 
 #include "mast/dynamics/quadrotor/quadrotor_parameters.hpp"
+#include "mast/common/text.hpp"
 #include "mast/fitting/k_theta/fit_k_theta.hpp"
 #include "mast/fitting/k_theta/simulated_flight_log.hpp"
 #include "mast/solvers/least_squares/least_squares_solver.hpp"
@@ -40,12 +41,12 @@ class KThetaIdentification : public Experiment {
   ExperimentResult run() const override {
     common::CsvTable estimates({"seed", "axis", "k_theta_mps2_per_rad", "stderr_mps2_per_rad",
                                  "lag_s", "lag_stderr_s", "rmse_m", "true_k_theta_mps2_per_rad",
-                                 "z_score", "covered_2sigma", "solved"},
-                                {"axis"});
+                                 "z_score", "covered_2sigma", "solved", "flags"},
+                                {"axis", "flags"});
     common::CsvTable first_log({"t", "x", "y", "pitch_cmd", "roll_cmd"});
     std::ostringstream md;
-    md << "| seed | axis | k_theta (m/s^2/rad) | stderr | lag (s) | RMSE (m) | z = (k - true) / stderr |\n"
-       << "|---|---|---|---|---|---|---|\n";
+    md << "| seed | axis | k_theta (m/s^2/rad) | stderr | lag (s) | RMSE (m) | z = (k - true) / stderr | flags |\n"
+       << "|---|---|---|---|---|---|---|---|\n";
     int covered = 0, fits = 0, solved = 0;
     double sum = 0, worst_rel = 0, true_k = 0, noise = 0, sum_stderr = 0, sum_rmse = 0;
     for (int seed = 1; seed <= s_.seeds; ++seed) {
@@ -70,10 +71,16 @@ class KThetaIdentification : public Experiment {
         sum_stderr += e.k_theta_stderr;
         sum_rmse += e.rmse;
         worst_rel = std::max(worst_rel, std::abs(e.k_theta / true_k - 1));
+        // The parameters carrying an uncertainty flag, e.g. "lag: at_bound" (GPS cannot see the lag).
+        const std::vector<std::string> flagged =
+            e.uncertainty.flags.empty()  // no uncertainty after a failed solve
+                ? std::vector<std::string>{}
+                : e.uncertainty.flag_descriptions({"k_theta", "lag", "initial_position", "initial_velocity"});
+        const std::string flags = flagged.empty() ? "none" : common::join(flagged, "; ");
         estimates.add_cells({double(seed), std::string(axis == 0 ? "x" : "y"), e.k_theta, e.k_theta_stderr, e.lag,
-                             e.lag_stderr, e.rmse, true_k, z, in ? 1.0 : 0.0, e.success() ? 1.0 : 0.0});
+                             e.lag_stderr, e.rmse, true_k, z, in ? 1.0 : 0.0, e.success() ? 1.0 : 0.0, flags});
         md << "| " << seed << " | " << (axis == 0 ? "x" : "y") << " | " << e.k_theta << " | "
-           << e.k_theta_stderr << " | " << e.lag << " | " << e.rmse << " | " << z << " |\n";
+           << e.k_theta_stderr << " | " << e.lag << " | " << e.rmse << " | " << z << " | " << flags << " |\n";
       }
     }
     ExperimentResult result;

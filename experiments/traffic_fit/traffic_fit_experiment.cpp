@@ -5,6 +5,7 @@
 // same way on the same windows (longitudinal only). Data and config errors are found while
 // parsing, before anything is written.
 #include <cmath>
+#include <iomanip>
 #include <fstream>
 #include <sstream>
 
@@ -224,6 +225,29 @@ class TrafficFitExperiment : public Experiment {
                          {"role"});
     std::ostringstream md;
     md << "# Lane-less model identification: " << c_.source << "\n\n";
+    // The estimates with their standard errors and uncertainty flags (solvers/least_squares/uncertainty.hpp).
+    md << "Fit: " << c_.solver << ", " << solvers::to_string(e.solve.status) << ", " << e.evaluations
+       << " residual evaluations.\n\n| parameter | estimate | standard error | unit | flag |\n|---|---|---|---|---|\n";
+    const auto significant = [](double v) {  // 4 significant digits, as the report's other numbers
+      std::ostringstream os;
+      os << std::setprecision(4) << v;
+      return os.str();
+    };
+    for (std::size_t q = 0; q < e.free.size(); ++q) {
+      const auto i = static_cast<std::size_t>(e.free[q]);
+      const double se = e.stderrs(static_cast<Eigen::Index>(q));
+      md << "| " << problems::kTrafficParameterNames[i] << " | " << significant(e.estimate(static_cast<Eigen::Index>(q)))
+         << " | " << (std::isfinite(se) ? significant(se) : std::string("n/a")) << " | "
+         << problems::kTrafficParameterUnits[i] << " | " << solvers::to_string(e.flags[q]) << " |\n";
+    }
+    if (c_.idm && idm.uncertainty.flags.size() == static_cast<std::size_t>(problems::kIdmParameters)) {
+      md << "\nIDM baseline: " << solvers::to_string(idm.solve.status);
+      for (const std::string& f : idm.uncertainty.flag_descriptions(
+               {"v0", "T", "s0", "a", "b"}))
+        md << "; " << f;
+      md << ".\n";
+    }
+    md << "\n";
     md << "| window | role | model X RMS (m) | model Y RMS (m) | CV X RMS (m) | CV Y RMS (m) | IDM Y RMS (m) "
           "| model gap rel. | CV gap rel. | IDM gap rel. |\n|---|---|---|---|---|---|---|---|---|---|\n";
     nlohmann::json per_window = nlohmann::json::array();
