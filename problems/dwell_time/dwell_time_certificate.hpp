@@ -17,6 +17,7 @@
 #include "mast/problems/dwell_time/lyapunov_bound.hpp"
 #include "mast/problems/dwell_time/mode_family.hpp"
 #include "mast/problems/dwell_time/morse_bound.hpp"
+#include "mast/problems/dwell_time/polynomial_lyapunov_bound.hpp"
 #include "mast/problems/dwell_time/switching_lower_bound.hpp"
 
 namespace mast::problems {
@@ -35,6 +36,11 @@ struct DwellTimeCertificateOptions {
   int lmi_basis_degree = 1;
   double lmi_basis_relative_tolerance = 1e-3;
   GeromelColaneriOptions geromel_colaneri;
+  // Polynomial Lyapunov functions of degree 2N for each N listed (polynomial_lyapunov_bound.hpp),
+  // after the LMI and while the power vector has at most polynomial_max_monomials entries.
+  std::vector<int> polynomial_half_degrees = {2, 3};
+  int polynomial_max_monomials = 15;
+  PolynomialLyapunovOptions polynomial;
   SwitchingLowerBoundOptions switching;
   /// Called as each certificate starts ("morse", "lyapunov", "common lyapunov", "lmi", "lower
   /// bound"; those not computed are not called): for progress displays.
@@ -47,6 +53,7 @@ struct DwellTimeCertificate {
   std::optional<GeromelColaneriBound> lmi;
   std::optional<CommonLyapunov> common_lyapunov;
   std::optional<SwitchingLowerBound> lower_bound;
+  std::vector<PolynomialLyapunovBound> polynomial;  // one per degree computed, in increasing N
   // "full" (every P_i a free symmetric matrix) or the basis used, e.g. "second-order basis:
   // degree 1, 1 round(s) of jump images, unknowns per P_i: 17 17 (full: 4851); common P: 9".
   std::string lmi_basis;
