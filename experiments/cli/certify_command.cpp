@@ -20,8 +20,8 @@ CLI::App* add_certify_command(CLI::App& app, CertifyArgs& args) {
 
 int run_certify_command(const CertifyArgs& args) {
   ModeFamilyConfig cfg = load_mode_family(args.file);
-  // At most five certificates, each a line on a terminal: a large family takes minutes.
-  Progress progress = Progress::on_stderr(5, "certify");
+  // At most five certificates and the polynomial degrees, each a line on a terminal: a large family takes minutes.
+  Progress progress = Progress::on_stderr(5 + static_cast<int>(cfg.options.polynomial_half_degrees.size()), "certify");
   cfg.options.on_stage = [&](const std::string& stage) { progress.step(stage); };
   const auto c = problems::certify_dwell_time(cfg.family, cfg.options);
   progress.finish();
@@ -38,7 +38,11 @@ int run_certify_command(const CertifyArgs& args) {
             << "  morse (a)            " << show(j["morse"]) << "\n"
             << "  lyapunov (b)         " << show(j["lyapunov"]) << "\n"
             << "  lmi (c)              " << show(j["lmi"]) << "\n"
-            << "  common lyapunov (d)  "
+            ;
+  for (const auto& p : j["polynomial"])
+    std::cout << "  polynomial degree " << std::left << std::setw(3) << p["degree"].get<int>() << std::right
+              << show(p["dwell_time"]) << "\n";
+  std::cout << "  common lyapunov (d)  "
             << (j["common_lyapunov"].is_null() ? "not computed"
                                                : j["common_lyapunov"]["feasible"].get<bool>() ? "feasible" : "infeasible")
             << "\n"

@@ -102,6 +102,17 @@ problems::DwellTimeCertificateOptions read_certificate_options(const ConfigTable
   c.lmi_basis_degree = static_cast<int>(o.integer_or("lmi_basis_degree", c.lmi_basis_degree, Range::between(0, 20)));
   c.geromel_colaneri.jump_image_levels = static_cast<int>(
       o.integer_or("lmi_jump_image_levels", c.geromel_colaneri.jump_image_levels, Range::between(0, 4)));
+  if (o.has("polynomial_degrees")) {
+    c.polynomial_half_degrees.clear();
+    const auto degrees = o.numbers("polynomial_degrees", Range::between(4, 12), 0, 5);
+    for (std::size_t k = 0; k < degrees.size(); ++k) {
+      if (degrees[k] != std::floor(degrees[k]) || static_cast<long long>(degrees[k]) % 2 != 0)
+        o.fail_element("polynomial_degrees", {k}, "must be an even integer degree (degree 2 is the LMI)");
+      c.polynomial_half_degrees.push_back(static_cast<int>(degrees[k]) / 2);
+    }
+  }
+  c.polynomial_max_monomials = static_cast<int>(
+      o.integer_or("polynomial_max_monomials", c.polynomial_max_monomials, Range::between(1, 200)));
   c.switching.max_length =
       static_cast<int>(o.integer_or("lower_bound_max_length", c.switching.max_length, Range::between(2, 8)));
   return c;

@@ -38,6 +38,24 @@ nlohmann::json certificate_json(const problems::ModeFamily& family, const proble
                             {"solves", c.lmi->solves},
                             {"check", check_json(c.lmi->certificate.check)}};
   }
+  j["polynomial"] = json::array();
+  for (const auto& b : c.polynomial) {
+    j["polynomial"].push_back({{"degree", 2 * b.half_degree},
+                               {"dwell_time", b.dwell_time},
+                               {"uncertified_below", b.uncertified_below},
+                               {"monomials", b.monomials},
+                               {"unknowns", b.unknowns},
+                               {"margin", b.certificate.margin},
+                               {"status", solvers::to_string(b.certificate.status)},
+                               {"solves", b.solves},
+                               {"cut_short", b.cut_short},
+                               {"wall_time_s", b.wall_time_s},
+                               {"check", {{"min_eig_p", b.certificate.check.min_eig_p},
+                                          {"max_eig_flow", b.certificate.check.max_eig_flow},
+                                          {"max_eig_jump", b.certificate.check.max_eig_jump},
+                                          {"max_slack_defect", b.certificate.check.max_slack_defect},
+                                          {"passed", b.certificate.check.passed()}}}});
+  }
   j["common_lyapunov"] = c.common_lyapunov
                              ? json{{"feasible", c.common_lyapunov->feasible},
                                     {"margin", c.common_lyapunov->margin},
@@ -58,6 +76,8 @@ nlohmann::json certificate_json(const problems::ModeFamily& family, const proble
   j["status"] = c.status;
   j["lmi_basis"] = c.lmi_basis.empty() ? json() : json(c.lmi_basis);
   j["skipped"] = c.skipped;
+  j["stage_seconds"] = json::object();
+  for (const auto& [stage, seconds] : c.stage_seconds) j["stage_seconds"][stage] = seconds;
   return j;
 }
 

@@ -1,7 +1,11 @@
 #include "mast/problems/dwell_time/dwell_time_certificate.hpp"
 
 #include <algorithm>
+#include <Eigen/Cholesky>
+#include <chrono>
 #include <stdexcept>
+
+#include "mast/problems/dwell_time/power_vector.hpp"
 
 namespace mast::problems {
 
@@ -14,7 +18,16 @@ DwellTimeCertificate certify_dwell_time(const ModeFamily& family, const DwellTim
   const auto& modes = checked.modes;
   const auto& names = checked.names;
   const bool has_blocks = checked.blocks.size() == modes.size();
+  std::string stage_name;
+  auto stage_start = std::chrono::steady_clock::now();
+  const auto close_stage = [&] {
+    const auto now = std::chrono::steady_clock::now();
+    if (!c.stage_seconds.empty()) c.stage_seconds.back().second = std::chrono::duration<double>(now - stage_start).count();
+    stage_start = now;
+  };
   const auto stage = [&](const char* name) {
+    close_stage();
+    c.stage_seconds.emplace_back(name, 0.0);
     if (o.on_stage) o.on_stage(name);
   };
   // (a) Morse, on the blocks when the modes split.
@@ -99,6 +112,43 @@ DwellTimeCertificate certify_dwell_time(const ModeFamily& family, const DwellTim
     stage("lower bound");
     c.lower_bound = switching_lower_bound(modes, s, names);
   }
+  // Polynomial Lyapunov functions: bisected between the witnessed lower bound and the best upper
+  // bound so far (a certificate at degree 2 lifts to every degree), for the degrees whose power
+  // vector is small enough.
+  if (full_lmi && c.lmi && modes.size() > 1) {
+    const int n = checked.dimension();
+    // z = U x with U'U the mean of the LMI's P_i: the quadratic certificate is near |z|^2.
+    Eigen::MatrixXd mean = Eigen::MatrixXd::Zero(n, n);
+    for (const auto& p : c.lmi->certificate.p) mean += p / static_cast<double>(c.lmi->certificate.p.size());
+    const Eigen::LLT<Eigen::MatrixXd> llt(mean);
+    const Eigen::MatrixXd lmi_coordinates = llt.info() == Eigen::Success ? Eigen::MatrixXd(llt.matrixU()) : Eigen::MatrixXd();
+    for (int half : o.polynomial_half_degrees) {
+      if (half < 2) continue;
+      const auto size = power_vector_size(n, half);
+      if (size > static_cast<std::uint64_t>(o.polynomial_max_monomials)) {
+        c.skipped.push_back("polynomial degree " + std::to_string(2 * half) + ": " + std::to_string(size) +
+                            " monomials is above polynomial_max_monomials = " +
+                            std::to_string(o.polynomial_max_monomials));
+        continue;
+      }
+      PolynomialLyapunovOptions p = o.polynomial;
+      p.upper_bound = c.dwell_time;
+      p.lower_bound = c.lower_bound && c.lower_bound->found ? c.lower_bound->dwell_time : 0;
+      if (p.coordinates.size() == 0 && c.lmi->certificate.certified) p.coordinates = lmi_coordinates;
+      stage_name = "polynomial degree " + std::to_string(2 * half);
+      stage(stage_name.c_str());
+      try {
+        c.polynomial.push_back(polynomial_lyapunov_bound(modes, half, p, names));
+        if (c.polynomial.back().cut_short)
+          c.skipped.push_back(stage_name + ": cut short by its time limit at T = " +
+                              std::to_string(c.polynomial.back().dwell_time) + " s (certified)");
+        improve(c.polynomial.back().dwell_time, "polynomial");
+      } catch (const std::runtime_error& e) {
+        c.skipped.push_back(stage_name + ": " + e.what());
+      }
+    }
+  }
+  close_stage();
   if (c.dwell_time == 0) c.status = "stable under arbitrary switching";
   else if (c.lower_bound && c.lower_bound->found) c.status = "dwell time certified; faster switching can be unstable";
   else c.status = "dwell time certified";

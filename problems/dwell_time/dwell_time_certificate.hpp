@@ -11,6 +11,7 @@
 #include <functional>
 #include <optional>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "mast/problems/dwell_time/geromel_colaneri.hpp"
@@ -38,12 +39,12 @@ struct DwellTimeCertificateOptions {
   GeromelColaneriOptions geromel_colaneri;
   // Polynomial Lyapunov functions of degree 2N for each N listed (polynomial_lyapunov_bound.hpp),
   // after the LMI and while the power vector has at most polynomial_max_monomials entries.
-  std::vector<int> polynomial_half_degrees = {2, 3};
+  std::vector<int> polynomial_half_degrees = {2, 3, 4, 5};
   int polynomial_max_monomials = 15;
   PolynomialLyapunovOptions polynomial;
   SwitchingLowerBoundOptions switching;
   /// Called as each certificate starts ("morse", "lyapunov", "common lyapunov", "lmi", "lower
-  /// bound"; those not computed are not called): for progress displays.
+  /// bound", "polynomial degree 4", ...; those not computed are not called): for progress displays.
   std::function<void(const std::string& stage)> on_stage;
 };
 
@@ -58,6 +59,8 @@ struct DwellTimeCertificate {
   // degree 1, 1 round(s) of jump images, unknowns per P_i: 17 17 (full: 4851); common P: 9".
   std::string lmi_basis;
   std::vector<std::string> skipped;  // what was not computed, and why
+  // Wall time of each stage, s, in the order run (the stage names of on_stage).
+  std::vector<std::pair<std::string, double>> stage_seconds;
   double dwell_time = 0;             // s, the smallest upper bound (0 with a common Lyapunov function)
   std::string best;                  // which certificate gives it
   // "stable under arbitrary switching", "dwell time certified" or, when some switching with

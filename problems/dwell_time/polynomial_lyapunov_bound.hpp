@@ -31,12 +31,23 @@ namespace mast::problems {
 struct PolynomialLyapunovOptions {
   double upper_bound = 0;            // s, a dwell time expected to be certified (0: the slowest time constant)
   double lower_bound = 0;            // s, below which nothing can be certified (a witnessed lower bound)
-  int max_doublings = 30;
+  // The upper bound is normally a lower degree's certified T, certifiable at every higher degree
+  // in exact arithmetic: a few doublings are enough to show that numerics, not T, are the limit.
+  int max_doublings = 4;
   double relative_tolerance = 1e-6;  // bisection stops at (hi - lo) <= tolerance * hi
   int max_bisections = 200;
-  double margin_tolerance = 1e-7;    // t, in units of the normalisation P_i ⪯ I
+  // t, in units of the normalisation P_i ⪯ I. Lower than the LMI's 1e-7: the margin of a
+  // degree-2N function of a slowly decaying mode is small at every T (9.5e-8 at 16 times the
+  // bound, on a pair with damping 0.05), and the independent check with strict signs, not the
+  // margin, is what certifies.
+  double margin_tolerance = 1e-9;
   solvers::LmiOptions lmi;
   double time_limit_s = 0;           // wall time for the whole bisection (0: none)
+  // U: solve in the coordinates z = U x (empty: in x). With x'P x = |U x|^2 for a quadratic
+  // certificate P, the powers |z|^{2N} start the representation well conditioned; a certificate
+  // in z maps back exactly (P -> U#' P U#, U# the lift of U, and likewise each slack), and the
+  // check is made in x.
+  Eigen::MatrixXd coordinates;
   std::function<void(const std::string&)> on_step;  // "N = 3: T = 2.7101 s certified", for progress
 };
 

@@ -32,6 +32,7 @@ mp::DwellTimeCertificateOptions quick() {
   o.switching.global_evaluations = 200;
   o.switching.local_evaluations = 100;
   o.switching.random_starts = 1;
+  o.polynomial_half_degrees = {2};  // the polynomial bounds have their own tests
   return o;
 }
 

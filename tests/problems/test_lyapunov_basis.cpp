@@ -122,7 +122,9 @@ TEST(LyapunovBasis, LargeFamilyGetsAnLmiCertificateThatSignalsRespect) {
   ASSERT_TRUE(c.lmi) << (c.skipped.empty() ? "" : c.skipped.front());
   EXPECT_TRUE(c.lmi->certificate.check.passed());
   EXPECT_LE(c.lmi->dwell_time, c.morse.dwell_time) << "the LMI should improve on the Morse bound here";
-  if (c.lower_bound) EXPECT_LE(c.lower_bound->dwell_time, c.lmi->dwell_time);
+  if (c.lower_bound) {
+    EXPECT_LE(c.lower_bound->dwell_time, c.lmi->dwell_time);
+  }
   for (int signal = 0; signal < 4; ++signal) {
     const auto v = mast::testing::lyapunov_along_random_signal(family.modes, c.lmi->certificate.p,
                                                                c.lmi->dwell_time, signal % 2, 20, rng);
