@@ -46,14 +46,38 @@ DwellTimeCertificate certify_dwell_time(const ModeFamily& family, const DwellTim
   // (b) Lyapunov version.
   if (o.lyapunov) {
     stage("lyapunov");
-    c.lyapunov = lyapunov_bound(checked);
+    c.lyapunov = lyapunov_bound(checked, o.lmi_max_dimension);
     improve(c.lyapunov->dwell_time, "lyapunov");
   }
   // (c), (d) LMIs: full within the size CSDP handles quickly, over a basis above it.
   const bool full_lmi = checked.dimension() <= o.lmi_max_dimension;
   const bool basis_lmi = !full_lmi && checked.second_order.size() == modes.size();
-  if (o.lmi && (full_lmi || basis_lmi)) {
+  const bool penalty_lmi = !full_lmi && !basis_lmi && checked.dimension() <= o.penalty_max_dimension && modes.size() > 1;
+  const auto cut_short = [&](const std::string& what, double t) {
+    c.skipped.push_back(what + ": cut short by time_limit = " + std::to_string(o.time_limit_s) + " s; the bound " +
+                        std::to_string(t) + " s is certified but not bisected to its tolerance");
+  };
+  if (o.lmi && penalty_lmi) {
+    PenaltyLmiOptions g = o.penalty;
+    if (g.upper_bound <= 0) g.upper_bound = c.dwell_time;
+    if (g.time_limit_s <= 0) g.time_limit_s = o.time_limit_s;
+    if (!g.on_step) g.on_step = o.on_step;
+    stage("lmi");
+    try {
+      auto b = geromel_colaneri_penalty_bound(modes, g, names);
+      c.lmi = std::move(b.bound);
+      c.lmi_basis = "full, by L-BFGS on the LMI penalty (dimension " + std::to_string(checked.dimension()) +
+                    " is above lmi_max_dimension = " + std::to_string(o.lmi_max_dimension) + ")";
+      if (b.cut_short) cut_short("lmi", c.lmi->dwell_time);
+      improve(c.lmi->dwell_time, "lmi");
+    } catch (const std::runtime_error& e) {
+      c.skipped.push_back(std::string("lmi: ") + e.what());
+    }
+    c.skipped.push_back("common_lyapunov: not run above lmi_max_dimension without second-order structure");
+  } else if (o.lmi && (full_lmi || basis_lmi)) {
     GeromelColaneriOptions g = o.geromel_colaneri;
+    if (g.time_limit_s <= 0) g.time_limit_s = o.time_limit_s;
+    if (!g.on_step) g.on_step = o.on_step;
     c.lmi_basis = "full";
     if (basis_lmi) {
       g.basis = second_order_bases(checked, o.lmi_basis_degree);
@@ -68,6 +92,7 @@ DwellTimeCertificate certify_dwell_time(const ModeFamily& family, const DwellTim
       stage("lmi");
       try {
         c.lmi = geromel_colaneri_bound(modes, g, names);
+        if (c.lmi->cut_short) cut_short("lmi", c.lmi->dwell_time);
         improve(c.lmi->dwell_time, "lmi");
       } catch (const std::runtime_error& e) {
         c.skipped.push_back(std::string("lmi: ") + e.what());
@@ -85,9 +110,9 @@ DwellTimeCertificate certify_dwell_time(const ModeFamily& family, const DwellTim
       c.lmi_basis += " (full: " + std::to_string(n * (n + 1) / 2) + "); common P: " +
                      std::to_string(g.basis.common.size());
     }
-  } else if (o.lmi) {
+  } else if (o.lmi && modes.size() > 1) {
     c.skipped.push_back("lmi and common_lyapunov: state dimension " + std::to_string(checked.dimension()) +
-                        " is above lmi_max_dimension = " + std::to_string(o.lmi_max_dimension) +
+                        " is above penalty_max_dimension = " + std::to_string(o.penalty_max_dimension) +
                         " and the modes have no second-order structure for a smaller basis");
   }
   if (modes.size() == 1) {
@@ -132,6 +157,8 @@ DwellTimeCertificate certify_dwell_time(const ModeFamily& family, const DwellTim
         continue;
       }
       PolynomialLyapunovOptions p = o.polynomial;
+      if (p.time_limit_s <= 0) p.time_limit_s = o.time_limit_s;
+      if (!p.on_step) p.on_step = o.on_step;
       p.upper_bound = c.dwell_time;
       p.lower_bound = c.lower_bound && c.lower_bound->found ? c.lower_bound->dwell_time : 0;
       if (p.coordinates.size() == 0 && c.lmi->certificate.certified) p.coordinates = lmi_coordinates;
@@ -139,9 +166,7 @@ DwellTimeCertificate certify_dwell_time(const ModeFamily& family, const DwellTim
       stage(stage_name.c_str());
       try {
         c.polynomial.push_back(polynomial_lyapunov_bound(modes, half, p, names));
-        if (c.polynomial.back().cut_short)
-          c.skipped.push_back(stage_name + ": cut short by its time limit at T = " +
-                              std::to_string(c.polynomial.back().dwell_time) + " s (certified)");
+        if (c.polynomial.back().cut_short) cut_short(stage_name, c.polynomial.back().dwell_time);
         improve(c.polynomial.back().dwell_time, "polynomial");
       } catch (const std::runtime_error& e) {
         c.skipped.push_back(stage_name + ": " + e.what());

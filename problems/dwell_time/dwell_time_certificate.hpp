@@ -15,6 +15,7 @@
 #include <vector>
 
 #include "mast/problems/dwell_time/geromel_colaneri.hpp"
+#include "mast/problems/dwell_time/geromel_colaneri_penalty.hpp"
 #include "mast/problems/dwell_time/lyapunov_bound.hpp"
 #include "mast/problems/dwell_time/mode_family.hpp"
 #include "mast/problems/dwell_time/morse_bound.hpp"
@@ -37,12 +38,22 @@ struct DwellTimeCertificateOptions {
   int lmi_basis_degree = 1;
   double lmi_basis_relative_tolerance = 1e-3;
   GeromelColaneriOptions geromel_colaneri;
+  // Above lmi_max_dimension, a family without second-order structure gets the Geromel-Colaneri
+  // LMI by L-BFGS on its penalty (geromel_colaneri_penalty.hpp) while its dimension is at most
+  // penalty_max_dimension; the common-P test is not run there.
+  int penalty_max_dimension = 200;
+  PenaltyLmiOptions penalty;
+  // Wall time, s, for each of the lmi, polynomial and lower-bound searches (0: none). A search
+  // cut short keeps the best certified value so far and says so in `skipped`.
+  double time_limit_s = 0;
   // Polynomial Lyapunov functions of degree 2N for each N listed (polynomial_lyapunov_bound.hpp),
   // after the LMI and while the power vector has at most polynomial_max_monomials entries.
   std::vector<int> polynomial_half_degrees = {2, 3, 4, 5};
   int polynomial_max_monomials = 15;
   PolynomialLyapunovOptions polynomial;
   SwitchingLowerBoundOptions switching;
+  /// One line per bisection step of the lmi and polynomial searches ("T = 2.75 s certified").
+  std::function<void(const std::string& step)> on_step;
   /// Called as each certificate starts ("morse", "lyapunov", "common lyapunov", "lmi", "lower
   /// bound", "polynomial degree 4", ...; those not computed are not called): for progress displays.
   std::function<void(const std::string& stage)> on_stage;

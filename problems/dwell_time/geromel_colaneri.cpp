@@ -1,6 +1,7 @@
 #include "mast/problems/dwell_time/geromel_colaneri.hpp"
 
 #include <Eigen/Eigenvalues>
+#include <chrono>
 #include <cmath>
 #include <limits>
 #include <sstream>
@@ -219,10 +220,20 @@ GeromelColaneriBound geromel_colaneri_bound(const std::vector<Eigen::MatrixXd>& 
     throw std::invalid_argument("Geromel-Colaneri: need relative_tolerance > 0, a finite upper_bound >= 0 "
                                 "and max_doublings, max_bisections >= 0");
   GeromelColaneriBound out;
+  const auto start = std::chrono::steady_clock::now();
+  const auto out_of_time = [&] {
+    return o.time_limit_s > 0 &&
+           std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count() > o.time_limit_s;
+  };
   const auto test = [&](double tau) {
     auto r = geromel_colaneri_test(modes, tau, o, names);
     ++out.solves;
     out.total_iterations += r.iterations;
+    if (o.on_step) {
+      std::ostringstream s;
+      s << "T = " << tau << " s " << (r.certified ? "certified" : "not certified");
+      o.on_step(s.str());
+    }
     return r;
   };
   if (modes.size() == 1) {  // no switching: the Lyapunov LMI alone, dwell time 0
@@ -244,10 +255,11 @@ GeromelColaneriBound geromel_colaneri_bound(const std::vector<Eigen::MatrixXd>& 
   GeromelColaneriTest at_hi = test(hi);
   double lo = 0;
   for (int k = 0; !at_hi.certified; ++k) {
-    if (k == o.max_doublings) {
+    if (k == o.max_doublings || out_of_time()) {
       std::ostringstream m;
-      m << "Geromel-Colaneri: no certificate up to T = " << hi << " s after " << k
-        << " doublings of the upper bound (last solve: " << at_hi.message << ", margin " << at_hi.margin << ")";
+      m << "Geromel-Colaneri: no certificate up to T = " << hi << " s after " << k << " doublings of the upper bound"
+        << (out_of_time() ? " (time limit reached)" : "") << " (last solve: " << at_hi.message << ", margin "
+        << at_hi.margin << ")";
       throw std::runtime_error(m.str());
     }
     lo = hi;
@@ -255,6 +267,10 @@ GeromelColaneriBound geromel_colaneri_bound(const std::vector<Eigen::MatrixXd>& 
     at_hi = test(hi);
   }
   for (int k = 0; k < o.max_bisections && hi - lo > o.relative_tolerance * hi; ++k) {
+    if (out_of_time()) {
+      out.cut_short = true;
+      break;
+    }
     const double mid = 0.5 * (lo + hi);
     auto r = test(mid);
     if (r.certified) {

@@ -16,6 +16,7 @@
 // counts as certified when the solver reports a solution, t > margin_tolerance, and an
 // independent Eigen check of the returned P_i passes with strict signs.
 #include <Eigen/Core>
+#include <functional>
 #include <string>
 #include <vector>
 
@@ -50,6 +51,8 @@ struct GeromelColaneriOptions {
   // a valid but possibly larger dwell time (lyapunov_basis.hpp).
   LyapunovBasis basis;
   int jump_image_levels = 1;  // with a basis: rounds of jump images added at each T (jump_image_bases)
+  double time_limit_s = 0;    // wall time of the bisection (0: none); the bound stays certified
+  std::function<void(const std::string&)> on_step;  // "T = 2.75 s certified", for progress
 };
 
 /// The margin problem at one T.
@@ -70,6 +73,7 @@ struct GeromelColaneriBound {
   GeromelColaneriTest certificate;  // the test at dwell_time: P_i, margin, status, check
   int solves = 0;
   int total_iterations = 0;
+  bool cut_short = false;       // the time limit ended the bisection before its tolerance
 };
 
 /// Throws std::invalid_argument for an empty family, modes of different sizes or a non-Hurwitz

@@ -5,6 +5,7 @@
 #include <limits>
 #include <stdexcept>
 
+#include "mast/problems/dwell_time/lyapunov_equation.hpp"
 #include "mast/problems/dwell_time/morse_bound.hpp"
 #include "mast/solvers/sdp/lmi_solve.hpp"
 
@@ -49,9 +50,17 @@ Decay decay_at(const Eigen::MatrixXd& a, double chi, int* solves) {
   return certified_decay(a, lmi.value(p, r.y));
 }
 
+// Above the SDP's size: P from (A + chi I)'P + P (A + chi I) = -I, a valid P for decay rate chi
+// though not the one of smallest condition number.
+Decay decay_from_equation(const Eigen::MatrixXd& a, double chi) {
+  const Eigen::MatrixXd id = Eigen::MatrixXd::Identity(a.rows(), a.cols());
+  return certified_decay(a, solve_lyapunov_equation(a + chi * id, id));
+}
+
 constexpr double kGolden = 0.6180339887498949;
 
-LyapunovModeBound bound_of_blocks(const std::vector<Eigen::MatrixXd>& blocks, const std::string& name) {
+LyapunovModeBound bound_of_blocks(const std::vector<Eigen::MatrixXd>& blocks, const std::string& name,
+                                  int sdp_max_dimension) {
   if (blocks.empty()) throw std::invalid_argument(name + ": no blocks");
   double abscissa = -std::numeric_limits<double>::infinity();
   for (std::size_t k = 0; k < blocks.size(); ++k) {
@@ -69,7 +78,7 @@ LyapunovModeBound bound_of_blocks(const std::vector<Eigen::MatrixXd>& blocks, co
     m.alpha = 0;
     m.chi = std::numeric_limits<double>::infinity();
     for (const auto& b : blocks) {
-      Decay d = decay_at(b, chi, &solves);
+      Decay d = b.rows() <= sdp_max_dimension ? decay_at(b, chi, &solves) : decay_from_equation(b, chi);
       if (!std::isfinite(d.alpha) || !(d.chi > 0)) return std::numeric_limits<double>::infinity();
       m.alpha = std::max(m.alpha, d.alpha);
       m.chi = std::min(m.chi, d.chi);
@@ -90,26 +99,28 @@ LyapunovModeBound bound_of_blocks(const std::vector<Eigen::MatrixXd>& blocks, co
     else lo = c, c = d, fc = fd, d = lo + kGolden * (hi - lo), fd = evaluate(d);
   }
   if (!std::isfinite(best.dwell_time))
-    throw std::runtime_error(name + ": no Lyapunov matrix found for any decay rate (CSDP failed)");
+    throw std::runtime_error(name + ": no Lyapunov matrix found for any decay rate");
   best.solves = solves;
   return best;
 }
 
 }  // namespace
 
-LyapunovModeBound lyapunov_bound(const Eigen::MatrixXd& a, const std::string& name) {
-  return bound_of_blocks({a}, name);
+LyapunovModeBound lyapunov_bound(const Eigen::MatrixXd& a, const std::string& name, int sdp_max_dimension) {
+  return bound_of_blocks({a}, name, sdp_max_dimension);
 }
 
-LyapunovModeBound lyapunov_bound_of_blocks(const std::vector<Eigen::MatrixXd>& blocks, const std::string& name) {
-  return bound_of_blocks(blocks, name);
+LyapunovModeBound lyapunov_bound_of_blocks(const std::vector<Eigen::MatrixXd>& blocks, const std::string& name,
+                                           int sdp_max_dimension) {
+  return bound_of_blocks(blocks, name, sdp_max_dimension);
 }
 
-LyapunovBound lyapunov_bound(const ModeFamily& family) {
+LyapunovBound lyapunov_bound(const ModeFamily& family, int sdp_max_dimension) {
   LyapunovBound out;
   for (std::size_t s = 0; s < family.modes.size(); ++s) {
-    out.modes.push_back(s < family.blocks.size() ? lyapunov_bound_of_blocks(family.blocks[s], family.names[s])
-                                                 : lyapunov_bound(family.modes[s], family.names[s]));
+    out.modes.push_back(s < family.blocks.size()
+                            ? lyapunov_bound_of_blocks(family.blocks[s], family.names[s], sdp_max_dimension)
+                            : lyapunov_bound(family.modes[s], family.names[s], sdp_max_dimension));
     out.dwell_time = std::max(out.dwell_time, out.modes.back().dwell_time);
   }
   return out;

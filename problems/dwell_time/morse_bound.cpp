@@ -39,7 +39,12 @@ double largest_singular_value(const Eigen::MatrixXd& m) {
     const double f = m.squaredNorm(), d = m.determinant();
     return std::sqrt(0.5 * (f + std::sqrt(std::max(f * f - 4 * d * d, 0.0))));
   }
-  return Eigen::JacobiSVD<Eigen::MatrixXd>(m).singularValues()(0);
+  // sqrt(lambda_max(M'M)): the largest eigenvalue of the Gram matrix carries a relative error of
+  // order machine epsilon, as the largest singular value does (only small singular values lose
+  // accuracy this way), at a fraction of a Jacobi SVD's cost for large modes.
+  const Eigen::MatrixXd gram = m.transpose() * m;
+  const Eigen::VectorXd ev = Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd>(gram, Eigen::EigenvaluesOnly).eigenvalues();
+  return std::sqrt(std::max(ev(ev.size() - 1), 0.0));
 }
 
 double log_norm_exp(const Eigen::MatrixXd& a, double t) {

@@ -31,7 +31,7 @@ ReferenceProblem hs038(Bounds /*bounds: already finite*/) {
   r.optimal_f = 0.0;
   r.optimal_x = Eigen::Vector4d::Ones();
   r.solvers = {"ipopt",        "nlopt-slsqp", "nlopt-mma",    "nlopt-ccsaq", "nlopt-cobyla",
-               "nlopt-bobyqa", "nlopt-isres", "nlopt-direct", "nlopt-crs2"};
+               "nlopt-bobyqa", "nlopt-isres", "nlopt-direct", "nlopt-crs2", "nlopt-lbfgs"};
   r.notes = "Hock & Schittkowski (1981) problem 38. Bounds are finite as published.";
   return r;
 }

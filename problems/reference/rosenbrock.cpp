@@ -27,7 +27,7 @@ ReferenceProblem rosenbrock(Bounds bounds) {
   r.problem.add_cost(solvers::autodiff_cost("rosenbrock", {{"x", 2}}, RosenbrockCost{}));
   r.optimal_f = 0.0;
   r.optimal_x = Eigen::Vector2d(1.0, 1.0);
-  r.solvers = {"ipopt", "nlopt-slsqp", "nlopt-mma", "nlopt-ccsaq", "nlopt-cobyla", "nlopt-bobyqa"};
+  r.solvers = {"ipopt", "nlopt-slsqp", "nlopt-mma", "nlopt-ccsaq", "nlopt-cobyla", "nlopt-bobyqa", "nlopt-lbfgs"};
   if (bounds == Bounds::search_box)
     r.solvers.insert(r.solvers.end(), {"nlopt-isres", "nlopt-direct", "nlopt-crs2"});
   r.notes = "H. H. Rosenbrock, Comput. J. 3 (1960) 175-184. SearchBox: [-5, 5]^2.";

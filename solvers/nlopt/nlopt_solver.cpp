@@ -34,6 +34,8 @@ nlopt_algorithm algorithm_of(NloptMethod method) {
       return NLOPT_GN_DIRECT_L;
     case NloptMethod::crs2:
       return NLOPT_GN_CRS2_LM;
+    case NloptMethod::lbfgs:
+      return NLOPT_LD_LBFGS;
   }
   return NLOPT_LD_SLSQP;
 }
@@ -212,6 +214,8 @@ std::string_view nlopt_method_name(NloptMethod method) {
       return "nlopt-direct";
     case NloptMethod::crs2:
       return "nlopt-crs2";
+    case NloptMethod::lbfgs:
+      return "nlopt-lbfgs";
   }
   return "nlopt-?";
 }
@@ -227,6 +231,8 @@ Capabilities nlopt_capabilities(NloptMethod method) {
       return {false, false, true, true, false};
     case NloptMethod::bobyqa:
       return {false, false, false, false, false};
+    case NloptMethod::lbfgs:
+      return {true, false, false, false, false};
     case NloptMethod::isres:
       return {false, true, true, true, true};
     case NloptMethod::direct_l:
@@ -294,6 +300,9 @@ Result NloptSolver::do_solve(const Problem& problem) const {
   if (!global) check(nlopt_set_xtol_rel(opt.get(), o.tolerance), "tolerance");
   check(nlopt_set_maxeval(opt.get(), o.max_evaluations), "max_evaluations");
   if (std::isfinite(o.max_time_s)) check(nlopt_set_maxtime(opt.get(), o.max_time_s), "max_time_s");
+  if (o.stop_value > -kInf) check(nlopt_set_stopval(opt.get(), o.stop_value), "stop_value");
+  if (o.vector_storage > 0)
+    check(nlopt_set_vector_storage(opt.get(), static_cast<unsigned>(o.vector_storage)), "vector_storage");
   nlopt_srand(static_cast<unsigned long>(o.seed));  // global NLopt state: set right before use
 
   Eigen::VectorXd x = problem.initial_point();

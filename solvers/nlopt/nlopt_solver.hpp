@@ -21,6 +21,7 @@ enum class NloptMethod {
   isres,    ///< GN_ISRES: global, stochastic, finite bounds, inequalities and equalities
   direct_l,  ///< GN_DIRECT_L: global, deterministic, finite bounds only
   crs2,     ///< GN_CRS2_LM: global, stochastic, finite bounds only
+  lbfgs,    ///< LD_LBFGS: local, gradients, variable bounds only; for many variables
 };
 
 /// The factory name, e.g. "nlopt-slsqp".

@@ -12,7 +12,7 @@ namespace {
 
 constexpr std::array kNloptMethods = {NloptMethod::slsqp,   NloptMethod::mma,    NloptMethod::ccsaq,
                                       NloptMethod::cobyla,  NloptMethod::bobyqa, NloptMethod::isres,
-                                      NloptMethod::direct_l, NloptMethod::crs2};
+                                      NloptMethod::direct_l, NloptMethod::crs2,   NloptMethod::lbfgs};
 
 }  // namespace
 

@@ -18,6 +18,9 @@ struct SolverOptions {
   int max_iterations = 3000;           ///< Ipopt `max_iter`; NLopt has no iterations
   int max_evaluations = 100000;        ///< objective evaluations, every back-end
   double max_time_s = kInf;            ///< wall-clock limit, every back-end
+  double stop_value = -kInf;           ///< NLopt: stop once the objective is <= this (Ipopt ignores it)
+  int vector_storage = 0;              ///< NLopt L-BFGS: stored updates (0: NLopt's heuristic, up
+                                       ///< to hundreds for large problems, each O(n) per iteration)
   int print_level = 0;                 ///< 0 is silent; Ipopt `print_level` otherwise
   std::uint64_t seed = 1;              ///< seed of stochastic methods (nlopt_srand)
 };
