@@ -8,6 +8,8 @@ packages=(
   libnlopt-cxx-dev         # NLopt: SLSQP/MMA, COBYLA/BOBYQA, global methods
   libceres-dev             # Ceres Solver 2.1: Levenberg-Marquardt and dogleg least squares for identification
   libsdp-dev               # CSDP: interior-point SDP solver for the dwell-time and Lyapunov LMIs
+  libgmp-dev               # GMP rationals: the certificate checker's exact LDL^T positivity test
+  libboost-dev             # Boost.Interval (header-only): the checker's outward-rounded enclosures
   libeigen3-dev            # dense/sparse linear algebra and AutoDiffScalar
   libcgal-dev              # exact 2-D geometry for visibility cones
   libtomlplusplus-dev      # TOML configs with source positions for error messages

@@ -1,0 +1,240 @@
+#include "mast/problems/dwell_time/interval_enclosure.hpp"
+
+#include <boost/numeric/interval.hpp>
+#include <cmath>
+#include <limits>
+#include <stdexcept>
+#include <string>
+
+namespace mast::problems {
+namespace {
+
+// Outward rounding without touching the rounding mode: IEEE 754 rounds each +, -, *, / and sqrt
+// correctly to nearest, so the exact result lies within one unit in the last place of the
+// rounded one, and stepping one ulp down and up encloses it. (Boost's rounding-mode policies
+// need -frounding-math to keep the compiler from moving operations across the mode switches;
+// this one needs nothing.) Overflow gives +-inf on the far side, which stays an enclosure.
+struct UlpOutwardRounding : boost::numeric::interval_lib::rounded_arith_exact<double> {
+  static double down(double x) { return std::nextafter(x, -std::numeric_limits<double>::infinity()); }
+  static double up(double x) { return std::nextafter(x, std::numeric_limits<double>::infinity()); }
+  double add_down(double x, double y) { return down(x + y); }
+  double add_up(double x, double y) { return up(x + y); }
+  double sub_down(double x, double y) { return down(x - y); }
+  double sub_up(double x, double y) { return up(x - y); }
+  double mul_down(double x, double y) { return down(x * y); }
+  double mul_up(double x, double y) { return up(x * y); }
+  double div_down(double x, double y) { return down(x / y); }
+  double div_up(double x, double y) { return up(x / y); }
+  double sqrt_down(double x) { return x <= 0 ? 0.0 : down(std::sqrt(x)); }
+  double sqrt_up(double x) { return up(std::sqrt(x)); }
+};
+
+using Interval = boost::numeric::interval<
+    double, boost::numeric::interval_lib::policies<UlpOutwardRounding, boost::numeric::interval_lib::checking_base<double>>>;
+
+}  // namespace
+}  // namespace mast::problems
+
+// Eigen stores intervals in its matrices (power_vector.hpp's templates take Eigen matrices); all
+// arithmetic on them below is written as explicit loops, so only the traits are needed.
+namespace Eigen {
+template <>
+struct NumTraits<mast::problems::Interval> : GenericNumTraits<mast::problems::Interval> {
+  using Real = mast::problems::Interval;
+  using NonInteger = mast::problems::Interval;
+  using Nested = mast::problems::Interval;
+  using Literal = mast::problems::Interval;
+  enum { IsComplex = 0, IsInteger = 0, IsSigned = 1, RequireInitialization = 1, ReadCost = 2, AddCost = 4, MulCost = 8 };
+};
+}  // namespace Eigen
+
+namespace mast::problems {
+namespace {
+
+using IMatrix = Eigen::Matrix<Interval, -1, -1>;
+
+IMatrix to_interval(const Eigen::MatrixXd& m) {
+  IMatrix out(m.rows(), m.cols());
+  for (Eigen::Index i = 0; i < m.rows(); ++i)
+    for (Eigen::Index j = 0; j < m.cols(); ++j) out(i, j) = Interval(m(i, j));
+  return out;
+}
+
+IMatrix zeros(Eigen::Index r, Eigen::Index c) { return IMatrix::Constant(r, c, Interval(0.0)); }
+
+IMatrix identity(Eigen::Index n) {
+  IMatrix out = zeros(n, n);
+  for (Eigen::Index i = 0; i < n; ++i) out(i, i) = Interval(1.0);
+  return out;
+}
+
+IMatrix product(const IMatrix& x, const IMatrix& y) {
+  IMatrix out = zeros(x.rows(), y.cols());
+  for (Eigen::Index i = 0; i < x.rows(); ++i)
+    for (Eigen::Index j = 0; j < y.cols(); ++j) {
+      Interval s(0.0);
+      for (Eigen::Index k = 0; k < x.cols(); ++k) s += x(i, k) * y(k, j);
+      out(i, j) = s;
+    }
+  return out;
+}
+
+IMatrix transpose(const IMatrix& x) {
+  IMatrix out(x.cols(), x.rows());
+  for (Eigen::Index i = 0; i < x.rows(); ++i)
+    for (Eigen::Index j = 0; j < x.cols(); ++j) out(j, i) = x(i, j);
+  return out;
+}
+
+IMatrix sum(const IMatrix& x, const IMatrix& y) {
+  IMatrix out(x.rows(), x.cols());
+  for (Eigen::Index i = 0; i < x.rows(); ++i)
+    for (Eigen::Index j = 0; j < x.cols(); ++j) out(i, j) = x(i, j) + y(i, j);
+  return out;
+}
+
+IMatrix difference(const IMatrix& x, const IMatrix& y) {
+  IMatrix out(x.rows(), x.cols());
+  for (Eigen::Index i = 0; i < x.rows(); ++i)
+    for (Eigen::Index j = 0; j < x.cols(); ++j) out(i, j) = x(i, j) - y(i, j);
+  return out;
+}
+
+/// Upper bound on the infinity norm (largest absolute row sum).
+double norm_inf_upper(const IMatrix& x) {
+  double best = 0;
+  for (Eigen::Index i = 0; i < x.rows(); ++i) {
+    Interval row(0.0);
+    for (Eigen::Index j = 0; j < x.cols(); ++j) row += Interval(boost::numeric::norm(x(i, j)));
+    best = std::max(best, row.upper());
+  }
+  return best;
+}
+
+MatrixEnclosure bounds(const IMatrix& x) {
+  MatrixEnclosure out{Eigen::MatrixXd(x.rows(), x.cols()), Eigen::MatrixXd(x.rows(), x.cols())};
+  for (Eigen::Index i = 0; i < x.rows(); ++i)
+    for (Eigen::Index j = 0; j < x.cols(); ++j) {
+      out.lower(i, j) = x(i, j).lower();
+      out.upper(i, j) = x(i, j).upper();
+    }
+  return out;
+}
+
+/// sqrt(c_a), each enclosing the irrational weight of the power vector (c_a is an exact double:
+/// PowerVector keeps it below 2^53).
+std::vector<Interval> interval_weights(const PowerVector& v) {
+  std::vector<Interval> w;
+  for (std::uint64_t c : v.multinomials()) {
+    const double exact = static_cast<double>(c);
+    if (static_cast<std::uint64_t>(exact) != c)
+      throw std::invalid_argument("interval weights: multinomial " + std::to_string(c) + " is not exact in double");
+    w.push_back(boost::numeric::sqrt(Interval(exact)));
+  }
+  return w;
+}
+
+// Taylor degree for ||B|| <= 1/2: the remainder 2^-(K+1)/(K+1)! is about 1e-26 at K = 20, far
+// below the rounding of the polynomial itself.
+constexpr int taylor_degree = 20;
+
+IMatrix interval_exp(const Eigen::MatrixXd& a, double t) {
+  if (a.rows() != a.cols())
+    throw std::invalid_argument("exp enclosure: matrix is " + std::to_string(a.rows()) + "x" +
+                                std::to_string(a.cols()) + ", must be square");
+  if (!std::isfinite(t) || !a.allFinite())
+    throw std::invalid_argument("exp enclosure: time " + std::to_string(t) + " and matrix entries must be finite");
+  const Eigen::Index n = a.rows();
+  IMatrix at = to_interval(a);
+  for (Eigen::Index i = 0; i < n; ++i)
+    for (Eigen::Index j = 0; j < n; ++j) at(i, j) *= Interval(t);
+  // Smallest s with ||A t / 2^s||_inf <= 1/2 (the outward rounding covers an underflow of the
+  // otherwise exact division by a power of two).
+  int s = 0;
+  IMatrix b = at;
+  while (norm_inf_upper(b) > 0.5) {
+    ++s;
+    if (s > 1000) throw std::invalid_argument("exp enclosure: ||A t|| is too large to scale");
+    for (Eigen::Index i = 0; i < n; ++i)
+      for (Eigen::Index j = 0; j < n; ++j) b(i, j) = at(i, j) / Interval(std::ldexp(1.0, s));
+  }
+  const double nb = norm_inf_upper(b);
+  // Horner: P = I + B P / k for k = K..1 gives sum_{k<=K} B^k / k!.
+  const IMatrix id = identity(n);
+  IMatrix p = id;
+  for (int k = taylor_degree; k >= 1; --k) {
+    IMatrix bp = product(b, p);
+    for (Eigen::Index i = 0; i < n; ++i)
+      for (Eigen::Index j = 0; j < n; ++j) bp(i, j) /= Interval(static_cast<double>(k));
+    p = sum(id, bp);
+  }
+  // ||sum_{k>K} B^k/k!||_inf <= ||B||^{K+1}/(K+1)! sum_{m>=0} (||B||/(K+2))^m, and every entry is
+  // bounded by the infinity norm.
+  Interval r(1.0);
+  for (int k = 1; k <= taylor_degree + 1; ++k) r = r * Interval(nb) / Interval(static_cast<double>(k));
+  r = r / (Interval(1.0) - Interval(nb) / Interval(static_cast<double>(taylor_degree + 2)));
+  const Interval remainder(-r.upper(), r.upper());
+  for (Eigen::Index i = 0; i < n; ++i)
+    for (Eigen::Index j = 0; j < n; ++j) p(i, j) += remainder;
+  for (int k = 0; k < s; ++k) p = product(p, p);
+  return p;
+}
+
+IMatrix interval_lifted_exp(const PowerVector& v, const Eigen::MatrixXd& a, double t) {
+  return lift(v, interval_exp(a, t), interval_weights(v));
+}
+
+void check_size(const char* what, const Eigen::MatrixXd& m, const PowerVector& v) {
+  if (m.rows() != v.size() || m.cols() != v.size())
+    throw std::invalid_argument(std::string(what) + " is " + std::to_string(m.rows()) + "x" + std::to_string(m.cols()) +
+                                ", the power vector has " + std::to_string(v.size()) + " entries");
+}
+
+}  // namespace
+
+bool MatrixEnclosure::contains(const Eigen::MatrixXd& m) const {
+  if (m.rows() != lower.rows() || m.cols() != lower.cols()) return false;
+  return (lower.array() <= m.array()).all() && (m.array() <= upper.array()).all();
+}
+
+double MatrixEnclosure::max_width() const { return lower.size() == 0 ? 0.0 : (upper - lower).maxCoeff(); }
+
+MatrixEnclosure exp_enclosure(const Eigen::MatrixXd& a, double t) { return bounds(interval_exp(a, t)); }
+
+MatrixEnclosure lifted_exp_enclosure(const PowerVector& v, const Eigen::MatrixXd& a, double t) {
+  return bounds(interval_lifted_exp(v, a, t));
+}
+
+MatrixEnclosure extended_matrix_enclosure(const PowerVector& v, const Eigen::MatrixXd& a) {
+  return bounds(extended_matrix(v, to_interval(a), interval_weights(v)));
+}
+
+MatrixEnclosure flow_enclosure(const PowerVector& v, const Eigen::MatrixXd& a, const Eigen::MatrixXd& p,
+                               const Eigen::MatrixXd& slack) {
+  check_size("flow inequality: P", p, v);
+  check_size("flow inequality: slack", slack, v);
+  const IMatrix ext = extended_matrix(v, to_interval(a), interval_weights(v));
+  const IMatrix ip = to_interval(p);
+  return bounds(sum(sum(product(transpose(ext), ip), product(ip, ext)), to_interval(slack)));
+}
+
+MatrixEnclosure jump_enclosure(const PowerVector& v, const Eigen::MatrixXd& a_from, double t,
+                               const Eigen::MatrixXd& p_from, const Eigen::MatrixXd& p_to,
+                               const Eigen::MatrixXd& slack) {
+  check_size("jump inequality: P of the mode left", p_from, v);
+  check_size("jump inequality: P of the mode entered", p_to, v);
+  check_size("jump inequality: slack", slack, v);
+  const IMatrix e = interval_lifted_exp(v, a_from, t);
+  const IMatrix image = product(transpose(e), product(to_interval(p_to), e));
+  return bounds(sum(difference(image, to_interval(p_from)), to_interval(slack)));
+}
+
+double slack_defect_bound(const PowerVector& v, const Eigen::MatrixXd& slack) {
+  check_size("slack", slack, v);
+  Interval total(0.0);
+  for (const Interval& c : represented_coefficients(v, to_interval(slack), interval_weights(v)))
+    total += Interval(boost::numeric::norm(c));
+  return total.upper();
+}
+
+}  // namespace mast::problems
