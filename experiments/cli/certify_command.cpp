@@ -5,6 +5,7 @@
 
 #include "mast/experiments/consensus/mode_family_config.hpp"
 #include "mast/experiments/results/certificate_json.hpp"
+#include "mast/experiments/results/lyapunov_certificate_json.hpp"
 #include "mast/experiments/results/output_directory.hpp"
 #include "mast/experiments/results/provenance.hpp"
 #include "mast/experiments/results/progress.hpp"
@@ -15,6 +16,8 @@ CLI::App* add_certify_command(CLI::App& app, CertifyArgs& args) {
                                             "([[modes]] A = [[..]] or a generated [family])");
   cmd->add_option("file", args.file, "Mode family (TOML)")->required();
   cmd->add_flag("--json", args.json, "Print one JSON object");
+  cmd->add_option("--certificate", args.certificate,
+                  "Also write the Lyapunov certificates (P_i, slacks, T) to this JSON file, for `mast check-certificate`");
   return cmd;
 }
 
@@ -25,6 +28,8 @@ int run_certify_command(const CertifyArgs& args) {
   cfg.options.on_stage = [&](const std::string& stage) { progress.step(stage); };
   const auto c = problems::certify_dwell_time(cfg.family, cfg.options);
   progress.finish();
+  if (!args.certificate.empty())
+    write_lyapunov_certificates(args.certificate, problems::lyapunov_certificates(cfg.family, c));
   const auto j = certificate_json(cfg.family, c);
   if (args.json) {
     nlohmann::json out = j;

@@ -1,7 +1,8 @@
 #pragma once
 // `mast certify FILE.toml [--json]`: every dwell-time certificate of a switched family (Morse,
 // Lyapunov, Geromel-Colaneri LMI, common Lyapunov function, lower bound from unstable periodic
-// switching with its witness), from problems/dwell_time/dwell_time_certificate.hpp. The file
+// switching with its witness), from problems/dwell_time/dwell_time_certificate.hpp; with
+// --certificate OUT.json also the matrices behind them (lyapunov_certificate_json.hpp). The file
 // schema is in experiments/consensus/mode_family_config.hpp and docs/dwell_time.md.
 #include <CLI/CLI.hpp>
 #include <nlohmann/json.hpp>
@@ -14,6 +15,7 @@ namespace mast::experiments {
 struct CertifyArgs {
   std::string file;
   bool json = false;
+  std::string certificate;  // --certificate OUT.json: the Lyapunov certificates, for check-certificate
 };
 
 CLI::App* add_certify_command(CLI::App& app, CertifyArgs& args);

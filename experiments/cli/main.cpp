@@ -9,6 +9,7 @@
 
 #include "mast/common/assert.hpp"
 #include "mast/experiments/cli/certify_command.hpp"
+#include "mast/experiments/cli/check_certificate_command.hpp"
 #include "mast/experiments/cli/exit_status.hpp"
 #include "mast/experiments/cli/fit_command.hpp"
 #include "mast/experiments/cli/fit_traffic_command.hpp"
@@ -56,6 +57,8 @@ int main(int argc, char** argv) {
 
   ex::CertifyArgs certify_args;
   auto* certify = ex::add_certify_command(app, certify_args);
+  ex::CheckCertificateArgs check_certificate_args;
+  auto* check_certificate = ex::add_check_certificate_command(app, check_certificate_args);
 
   ex::SweepArgs sweep_args;
   sweep_args.threads = cores;
@@ -74,8 +77,9 @@ int main(int argc, char** argv) {
   } catch (const CLI::ParseError& e) {
     return ex::report_error(json, ex::exit_bad_input, e.what());
   }
-  json = json || mintime_args.json || fit_args.json || fit_traffic_args.json || certify_args.json;
-  mintime_args.json = fit_args.json = fit_traffic_args.json = certify_args.json = json;
+  json = json || mintime_args.json || fit_args.json || fit_traffic_args.json || certify_args.json ||
+         check_certificate_args.json;
+  mintime_args.json = fit_args.json = fit_traffic_args.json = certify_args.json = check_certificate_args.json = json;
   // Progress lines (on a terminal only) for long single runs; the suite and sweeps run configs
   // in parallel threads and report per config or point themselves.
   ex::set_progress_allowed(!quiet && !json && !*suite && !*sweep);
@@ -100,6 +104,7 @@ int main(int argc, char** argv) {
     if (*fit_ktheta) return ex::run_fit_command(fit_args);
     if (*fit_traffic) return ex::run_fit_traffic_command(fit_traffic_args);
     if (*certify) return ex::run_certify_command(certify_args);
+    if (*check_certificate) return ex::run_check_certificate_command(check_certificate_args);
     if (*sweep) {
       sweep_args.json = json;
       sweep_args.no_progress = sweep_args.no_progress || quiet || json;
