@@ -9,24 +9,65 @@
 namespace mast::problems {
 namespace {
 
-// Outward rounding without touching the rounding mode: IEEE 754 rounds each +, -, *, / and sqrt
-// correctly to nearest, so the exact result lies within one unit in the last place of the
-// rounded one, and stepping one ulp down and up encloses it. (Boost's rounding-mode policies
-// need -frounding-math to keep the compiler from moving operations across the mode switches;
-// this one needs nothing.) Overflow gives +-inf on the far side, which stays an enclosure.
+// Outward rounding without touching the rounding mode (Boost's rounding-mode policies need
+// -frounding-math to keep the compiler from moving operations across the mode switches; this one
+// needs nothing). IEEE 754 rounds each +, -, *, / and sqrt correctly to nearest, and the rounding
+// error of that result is itself a double computed exactly by an error-free transformation:
+// TwoSum for sums, a fused multiply-add for products, quotients and square roots. Its sign says
+// on which side of the rounded result the exact one lies: the bound steps one ulp outward on that
+// side only, and not at all when the result is exact (zeros, sqrt(1), division by 1 stay exact).
+// Where the transformation is not exact (overflow, or results near the subnormal range) both
+// sides step one ulp, which is always an enclosure; overflow gives +-inf on the far side.
 struct UlpOutwardRounding : boost::numeric::interval_lib::rounded_arith_exact<double> {
   static double down(double x) { return std::nextafter(x, -std::numeric_limits<double>::infinity()); }
   static double up(double x) { return std::nextafter(x, std::numeric_limits<double>::infinity()); }
-  double add_down(double x, double y) { return down(x + y); }
-  double add_up(double x, double y) { return up(x + y); }
-  double sub_down(double x, double y) { return down(x - y); }
-  double sub_up(double x, double y) { return up(x - y); }
-  double mul_down(double x, double y) { return down(x * y); }
-  double mul_up(double x, double y) { return up(x * y); }
-  double div_down(double x, double y) { return down(x / y); }
-  double div_up(double x, double y) { return up(x / y); }
-  double sqrt_down(double x) { return x <= 0 ? 0.0 : down(std::sqrt(x)); }
-  double sqrt_up(double x) { return up(std::sqrt(x)); }
+  // Above this magnitude the error of a product, quotient or square root is a normal double.
+  static bool safe(double x) { return std::isfinite(x) && std::fabs(x) > 0x1p-960; }
+  // The exact result is r + e with e of the sign given (-1, 0, +1), or 2 when unknown.
+  static double lower_of(double r, int e) { return e == 0 || e == 1 ? r : down(r); }
+  static double upper_of(double r, int e) { return e == 0 || e == -1 ? r : up(r); }
+  static int sign(double e) { return (e > 0) - (e < 0); }
+
+  static int sum_error(double x, double y, double s) {
+    if (!std::isfinite(s)) return 2;
+    const double b = s - x;
+    return sign((x - (s - b)) + (y - b));  // TwoSum: x + y = s + that, exactly
+  }
+  static int product_error(double x, double y, double p) {
+    if (x == 0 || y == 0) return 0;
+    if (!safe(p)) return 2;
+    return sign(std::fma(x, y, -p));
+  }
+  static int quotient_error(double x, double y, double q) {
+    if (x == 0) return 0;
+    if (!safe(q) || !safe(x)) return 2;
+    // x / y - q = (x - q y) / y, and x - q y is exact.
+    return sign(std::fma(-q, y, x)) * sign(y);
+  }
+
+  double add_down(double x, double y) { const double s = x + y; return lower_of(s, sum_error(x, y, s)); }
+  double add_up(double x, double y) { const double s = x + y; return upper_of(s, sum_error(x, y, s)); }
+  double sub_down(double x, double y) { const double s = x - y; return lower_of(s, sum_error(x, -y, s)); }
+  double sub_up(double x, double y) { const double s = x - y; return upper_of(s, sum_error(x, -y, s)); }
+  double mul_down(double x, double y) { const double p = x * y; return lower_of(p, product_error(x, y, p)); }
+  double mul_up(double x, double y) { const double p = x * y; return upper_of(p, product_error(x, y, p)); }
+  double div_down(double x, double y) { const double q = x / y; return lower_of(q, quotient_error(x, y, q)); }
+  double div_up(double x, double y) { const double q = x / y; return upper_of(q, quotient_error(x, y, q)); }
+  static int root_error(double x, double r) {
+    if (x == 0) return 0;
+    if (!safe(x) || !safe(r)) return 2;
+    return sign(std::fma(-r, r, x));  // x - r^2 exact; sqrt(x) > r iff it is positive
+  }
+  double sqrt_down(double x) {
+    if (x <= 0) return 0.0;
+    const double r = std::sqrt(x);
+    return std::max(0.0, lower_of(r, root_error(x, r)));
+  }
+  double sqrt_up(double x) {
+    if (x <= 0) return 0.0;
+    const double r = std::sqrt(x);
+    return upper_of(r, root_error(x, r));
+  }
 };
 
 using Interval = boost::numeric::interval<
