@@ -37,6 +37,14 @@ std::vector<Eigen::MatrixXd> classic_pair() {
   return {a1, a2};
 }
 
+// Double-precision results (Eigen's exponential, the double lifts) are accurate to a few ulps, not
+// enclosures: compare them with a tolerance far above their rounding (the "contains" checks of
+// closed forms and the "does not contain" checks stay exact).
+bool holds_within(const mp::MatrixEnclosure& box, const Eigen::MatrixXd& m, double tolerance) {
+  return box.contains(m) ||
+         ((box.lower.array() - tolerance <= m.array()).all() && (m.array() <= box.upper.array() + tolerance).all());
+}
+
 mp::LyapunovCertificate quadratic_certificate(const std::vector<Eigen::MatrixXd>& modes,
                                               const std::vector<Eigen::MatrixXd>& p, double t) {
   mp::LyapunovCertificate c;
@@ -75,8 +83,8 @@ TEST(CertificateCheck, ExpEnclosureHoldsEigensExpAndIsNarrow) {
       const Eigen::MatrixXd a = random_matrix(n, rng) - 1.5 * Eigen::MatrixXd::Identity(n, n);
       const Eigen::MatrixXd e = (a * t).exp();
       const auto box = mp::exp_enclosure(a, t);
-      EXPECT_TRUE(box.contains(e)) << "n = " << n << ", t = " << t << "\nlower\n" << box.lower << "\nupper\n" << box.upper;
       const double scale = std::max(1.0, e.cwiseAbs().maxCoeff());
+      EXPECT_TRUE(holds_within(box, e, 1e-13 * scale)) << "n = " << n << ", t = " << t << "\nlower\n" << box.lower << "\nupper\n" << box.upper;
       EXPECT_LT(box.max_width(), 1e-11 * scale) << "n = " << n << ", t = " << t;
       // An enclosure that holds everything would pass the line above's first half: a matrix
       // well off exp(A t) must fall outside.
@@ -118,13 +126,13 @@ TEST(CertificateCheck, IntervalLiftsHoldTheDoubleOnes) {
       const Eigen::MatrixXd a = random_matrix(n, rng) - Eigen::MatrixXd::Identity(n, n);
       const double t = 0.7;
       const auto ext = mp::extended_matrix_enclosure(v, a);
-      EXPECT_TRUE(ext.contains(mp::extended_matrix(v, a))) << "n = " << n << ", N = " << half;
+      EXPECT_TRUE(holds_within(ext, mp::extended_matrix(v, a), 1e-14)) << "n = " << n << ", N = " << half;
       EXPECT_LT(ext.max_width(), 1e-12 * std::max(1.0, ext.upper.cwiseAbs().maxCoeff()));
       const auto lifted = mp::lifted_exp_enclosure(v, a, t);
       const Eigen::MatrixXd e = (a * t).exp();
-      EXPECT_TRUE(lifted.contains(mp::lift(v, e))) << "n = " << n << ", N = " << half;
+      EXPECT_TRUE(holds_within(lifted, mp::lift(v, e), 1e-13)) << "n = " << n << ", N = " << half;
       // exp(A t)^{[N]} = exp(A# t): the same matrix by another road.
-      EXPECT_TRUE(lifted.contains((mp::extended_matrix(v, a) * t).exp())) << "n = " << n << ", N = " << half;
+      EXPECT_TRUE(holds_within(lifted, (mp::extended_matrix(v, a) * t).exp(), 1e-13)) << "n = " << n << ", N = " << half;
       EXPECT_LT(lifted.max_width(), 1e-11 * std::max(1.0, lifted.upper.cwiseAbs().maxCoeff()));
     }
   }
