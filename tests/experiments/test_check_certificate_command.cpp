@@ -21,17 +21,24 @@ nlohmann::json read_json(const fs::path& p) { return nlohmann::json::parse(std::
 
 void write_json(const fs::path& p, const nlohmann::json& j) { std::ofstream(p) << j.dump(1); }
 
-// The pair's certificates, written once by `mast certify --certificate`.
-const fs::path& pair_certificates() {
-  static const fs::path file = [] {
-    const fs::path out = temp_file("pair.json");
+// The pair's certificates, written once by `mast certify --certificate` and removed at exit.
+struct PairCertificates {
+  fs::path file = temp_file("pair.json");
+  PairCertificates() {
     const auto r = mast::testing::run_mast(
         "certify " + std::string(MAST_SOURCE_DIR) + "/docs/examples/dwell_time/geromel_colaneri_pair.toml --certificate " +
-        out.string());
+        file.string());
     EXPECT_EQ(r.code, 0) << r.out;
-    return out;
-  }();
-  return file;
+  }
+  ~PairCertificates() {
+    std::error_code ec;
+    fs::remove(file, ec);
+  }
+};
+
+const fs::path& pair_certificates() {
+  static const PairCertificates certificates;
+  return certificates.file;
 }
 
 }  // namespace
