@@ -25,8 +25,8 @@ struct InequalityCheck {
   std::string name;           // "positivity P[mode 1]", "flow in mode 1", "switch mode 1 -> mode 2"
   bool passed = false;
   // Passed: the certified r (>= 0): -M - r I ≻ 0 for every M the enclosure holds, slack defect
-  // charged. Failed: the floating estimate lambda_min(-Mc) - rho - delta, <= 0 or too small to
-  // prove (for positivity, lambda_min(P) in floating point).
+  // charged. Failed: the floating estimate lambda_min(-Mc) - rho - delta = -lambda_max(Mc) - rho -
+  // delta, clipped to <= 0 (for positivity, lambda_min(P) in floating point, clipped likewise).
   double margin = 0;
   double enclosure_radius = 0;  // rho, the upper bound on ||R||_F (0 for positivity)
   double slack_defect = 0;      // delta
