@@ -1,10 +1,12 @@
 // Uses an installed mast through its public headers and imported targets: the closed-form
 // transfer, HS071 solved with Ipopt through the NLP interface, and the dwell-time certificate of
-// the classic pair A1 = [0 1; -10 -1], A2 = [0 1; -0.1 -0.5]. The numbers checked are those
-// mast's own tests check (tests/solvers/test_time_optimal_closed_form.cpp,
+// the classic pair A1 = [0 1; -10 -1], A2 = [0 1; -0.1 -0.5] with its rigorous check. The
+// numbers checked are those mast's own tests check (tests/solvers/test_time_optimal_closed_form.cpp,
 // tests/problems/test_reference_problems.cpp, tests/problems/test_dwell_time_certificate.cpp).
 // Exits 0 when every check holds; prints each failure.
+#include <mast/problems/dwell_time/certificate_check.hpp>
 #include <mast/problems/dwell_time/dwell_time_certificate.hpp>
+#include <mast/problems/dwell_time/lyapunov_certificate.hpp>
 #include <mast/solvers/closed_form/time_optimal_transfer.hpp>
 #include <mast/solvers/nlp/autodiff.hpp>
 #include <mast/solvers/nlp/solver.hpp>
@@ -93,6 +95,10 @@ int main() {
   check(c.common_lyapunov.has_value() && !c.common_lyapunov->feasible, "certificate: no common Lyapunov function");
   check(c.lmi && c.lmi->certificate.check.passed(), "certificate: the P_i check by eigenvalues");
   check(near(c.dwell_time, c.lmi ? c.lmi->dwell_time : 0, 0) && c.best == "lmi", "certificate: best is the LMI");
+  // The rigorous check of the same P_i: the library's GMP and Boost.Interval stay inside it.
+  const auto lyapunov = mast::problems::lyapunov_certificates(family, c);
+  check(!lyapunov.empty() && mast::problems::verify_certificate(lyapunov.back()).verified,
+        "certificate: verified rigorously by verify_certificate");
   // This program's own BLAS calls, outside any LMI solve, reach the system BLAS unchanged: the
   // product equals the loaded libblas's bit for bit.
   using Dgemm = decltype(&dgemm_);

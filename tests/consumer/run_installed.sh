@@ -3,7 +3,8 @@
 # then, from there only:
 #   1. builds and runs the consumer project beside this script against the installed package;
 #   2. runs the installed program: `mast list`, `mast run` of a shipped config with its figures,
-#      `mast suite` on one config, and `mast certify` of a shipped example;
+#      `mast suite` on one config, and `mast certify --certificate` of the classic pair with
+#      `mast check-certificate` of what it wrote;
 #   3. imports the installed Python module (when it was built) and certifies the classic pair.
 # Nothing may come from the source or build folders: no rpath or path into them is allowed.
 #   tests/consumer/run_installed.sh BUILD_DIR [WORK_DIR]
@@ -50,6 +51,11 @@ ls "$work/out/grid"/*.png > /dev/null 2>&1 || fail "mast run drew no figure"
 [ -f "$work/out/suite/index.md" ] || fail "mast suite wrote no index.md"
 "$P/bin/mast" run "$P/share/mast/experiments/traffic_fit/fcdata_follower.toml" --out "$work/out/fcdata" --no-plot \
   || fail "a shipped config with data beside it"
+printf '[[modes]]\nA = [[0.0, 1.0], [-10.0, -1.0]]\n[[modes]]\nA = [[0.0, 1.0], [-0.1, -0.5]]\n' > "$work/pair.toml"
+"$P/bin/mast" certify "$work/pair.toml" --certificate "$work/pair_certificate.json" > /dev/null || fail "mast certify --certificate"
+"$P/bin/mast" check-certificate "$work/pair_certificate.json" > "$work/check_certificate.txt" \
+  || fail "mast check-certificate of the pair's certificate: $(cat "$work/check_certificate.txt")"
+grep -q "verified, smallest margin" "$work/check_certificate.txt" || fail "check-certificate printed no verdict"
 
 if [ -n "$(find "$P" -name '_core*.so')" ]; then
   echo "== installed Python module"
