@@ -1,7 +1,8 @@
 // The rigorous certificate checker: its interval enclosures hold the double-precision and the
 // closed-form matrices and are narrow, the exact positive-definiteness test decides cases that
-// floating point cannot, a Geromel-Colaneri certificate of the classic pair is verified, and
-// tampered or inconsistent certificates are rejected with the inequality or field named.
+// floating point cannot, a Geromel-Colaneri certificate of the classic pair is verified, a slack
+// that is no slack is charged against the margin, and tampered or inconsistent certificates are
+// rejected with the inequality or field named.
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -278,4 +279,38 @@ TEST(CertificateCheck, CommonLyapunovFunctionNeedsNoSwitchInequality) {
   EXPECT_NEAR(verdict.inequalities[0].margin, 1.0, 0.1);
   EXPECT_NEAR(verdict.inequalities[1].margin, 2.0, 0.2);
   EXPECT_NEAR(verdict.smallest_margin, 1.0, 0.1);
+}
+
+TEST(CertificateCheck, SlackDefectIsChargedAgainstTheMargin) {
+  // Degree 4 (N = 2) in two variables, v = ||x||^4 = x^{[2]}' I x^{[2]}.
+  const mp::PowerVector v(2, 2);
+  mp::LyapunovCertificate c;
+  c.method = "polynomial lyapunov";
+  c.half_degree = 2;
+  c.p = {Eigen::MatrixXd::Identity(3, 3)};
+
+  // A stable rotation-and-decay: dv/dt = -4 ||x||^4, and a genuine slack leaves that unchanged.
+  Eigen::MatrixXd stable(2, 2);
+  stable << -1, 1, -1, -1;
+  c.modes = {stable};
+  c.flow_slack = {0.3 * mp::slack_basis(v)[0]};
+  const auto good = mp::verify_certificate(c);
+  EXPECT_TRUE(good.verified) << (good.first_failure ? good.first_failure->name : "");
+  ASSERT_EQ(good.inequalities.size(), 2u);
+  EXPECT_LT(good.inequalities[1].slack_defect, 1e-12);
+  EXPECT_GT(good.inequalities[1].margin, 3.0);  // -M = 4 I - 0.3 L, L's eigenvalues within +-1
+
+  // A growing mode with a "slack" -100 I that is none: M + L ≺ 0 holds as a matrix, but
+  // x^{[2]}' L x^{[2]} = -100 ||x||^4 is no zero polynomial; its defect, 100 (1 + 2 + 1), must
+  // defeat the claim.
+  Eigen::MatrixXd growing(2, 2);
+  growing << 0.1, 1, -1, 0.1;
+  c.modes = {growing};
+  c.flow_slack = {-100 * Eigen::MatrixXd::Identity(3, 3)};
+  const auto bad = mp::verify_certificate(c);
+  EXPECT_FALSE(bad.verified);
+  ASSERT_TRUE(bad.first_failure.has_value());
+  EXPECT_EQ(bad.first_failure->name, "flow in mode 1");
+  EXPECT_GE(bad.first_failure->slack_defect, 400.0);
+  EXPECT_LT(bad.first_failure->slack_defect, 400.0 * (1 + 1e-12));
 }
