@@ -3,6 +3,7 @@
 #include <iomanip>
 #include <iostream>
 
+#include "mast/experiments/config/config_error.hpp"
 #include "mast/experiments/consensus/mode_family_config.hpp"
 #include "mast/experiments/results/certificate_json.hpp"
 #include "mast/experiments/results/lyapunov_certificate_json.hpp"
@@ -18,14 +19,49 @@ CLI::App* add_certify_command(CLI::App& app, CertifyArgs& args) {
   cmd->add_flag("--json", args.json, "Print one JSON object");
   cmd->add_option("--certificate", args.certificate,
                   "Also write the Lyapunov certificates (P_i, slacks, T) to this JSON file, for `mast check-certificate`");
+  cmd->add_option("--bounds", args.bounds,
+                  "Comma-separated bounds to compute besides morse: lyapunov, lmi (with the common Lyapunov test), "
+                  "polynomial, lower (default: the file's [certificate] keys, all of them unless turned off)");
+  cmd->add_option("--time-limit", args.time_limit_s,
+                  "Wall time, s, for each of the lmi, polynomial and lower-bound searches; one cut short keeps its "
+                  "best certified value and says so")
+      ->check(CLI::NonNegativeNumber);
   return cmd;
+}
+
+void select_bounds(const std::string& list, problems::DwellTimeCertificateOptions& o) {
+  o.lyapunov = o.lmi = o.lower_bound = false;
+  std::vector<int> degrees = o.polynomial_half_degrees;
+  o.polynomial_half_degrees.clear();
+  std::size_t start = 0;
+  while (start <= list.size()) {
+    const std::size_t end = std::min(list.find(',', start), list.size());
+    const std::string name = list.substr(start, end - start);
+    if (name == "lyapunov") o.lyapunov = true;
+    else if (name == "lmi") o.lmi = true;
+    else if (name == "polynomial") o.polynomial_half_degrees = degrees;
+    else if (name == "lower") o.lower_bound = true;
+    else if (name != "morse")
+      throw InputError("--bounds: unknown bound '" + name + "'; known: morse, lyapunov, lmi, polynomial, lower");
+    start = end + 1;
+  }
+  if (!o.polynomial_half_degrees.empty() && !o.lmi)
+    throw InputError("--bounds: polynomial needs lmi (its bisection starts from the LMI's certificate)");
 }
 
 int run_certify_command(const CertifyArgs& args) {
   ModeFamilyConfig cfg = load_mode_family(args.file);
-  // At most five certificates and the polynomial degrees, each a line on a terminal: a large family takes minutes.
-  Progress progress = Progress::on_stderr(5 + static_cast<int>(cfg.options.polynomial_half_degrees.size()), "certify");
-  cfg.options.on_stage = [&](const std::string& stage) { progress.step(stage); };
+  if (!args.bounds.empty()) select_bounds(args.bounds, cfg.options);
+  if (args.time_limit_s > 0) cfg.options.time_limit_s = args.time_limit_s;
+  // One line per certificate and polynomial degree on a terminal, rewritten at each bisection
+  // step: a large family takes minutes.
+  Progress progress = Progress::on_stderr(5 + cfg.options.polynomial_half_degrees.size(), "certify");
+  std::string stage_now;
+  cfg.options.on_stage = [&](const std::string& stage) {
+    stage_now = stage;
+    progress.step(stage);
+  };
+  cfg.options.on_step = [&](const std::string& step) { progress.update(stage_now + ": " + step); };
   const auto c = problems::certify_dwell_time(cfg.family, cfg.options);
   progress.finish();
   if (!args.certificate.empty())

@@ -16,7 +16,13 @@ struct CertifyArgs {
   std::string file;
   bool json = false;
   std::string certificate;  // --certificate OUT.json: the Lyapunov certificates, for check-certificate
+  std::string bounds;       // --bounds lyapunov,lmi,polynomial,lower (empty: the file's [certificate] choice)
+  double time_limit_s = 0;  // --time-limit S per search (0: the file's, else none)
 };
+
+/// The certificates named in a --bounds list ("morse" is always computed: every other bound
+/// starts from it). Throws InputError naming an unknown entry and the known ones.
+void select_bounds(const std::string& list, problems::DwellTimeCertificateOptions& options);
 
 CLI::App* add_certify_command(CLI::App& app, CertifyArgs& args);
 /// Exit code: 0 certified, 2 bad input (the message names file:line and key).

@@ -7,6 +7,7 @@
 #include "mast/dynamics/graphs/random_graphs.hpp"
 #include "mast/experiments/consensus/network_config.hpp"
 #include "mast/problems/dwell_time/consensus_family.hpp"
+#include "mast/problems/dwell_time/random_family.hpp"
 
 namespace mast::experiments {
 namespace {
@@ -54,7 +55,13 @@ dynamics::CommunicationGraph graph_of(const ConfigTable& g, int agents, const st
 }
 
 problems::ModeFamily generated_family(const ConfigTable& f) {
-  const std::string kind = f.choice("kind", {"consensus", "consensus_random"});
+  const std::string kind = f.choice("kind", {"consensus", "consensus_random", "random"});
+  if (kind == "random") {
+    const int n = static_cast<int>(f.integer("dimension", Range::between(2, 200)));
+    const int count = static_cast<int>(f.integer("modes", Range::between(2, 8)));
+    std::mt19937_64 rng(static_cast<unsigned long long>(f.integer_or("seed", 1, Range::non_negative())));
+    return problems::mode_family(problems::random_oscillatory_modes(rng, n, count));
+  }
   const std::string form_name = f.choice_or("form", "laplacian", {"laplacian", "centroid"});
   const auto form = form_name == "laplacian" ? dynamics::InteractionForm::laplacian : dynamics::InteractionForm::centroid;
   const double damping = f.number("damping", Range::positive());
@@ -111,6 +118,7 @@ problems::DwellTimeCertificateOptions read_certificate_options(const ConfigTable
       c.polynomial_half_degrees.push_back(static_cast<int>(degrees[k]) / 2);
     }
   }
+  c.time_limit_s = o.number_or("time_limit", 0, Range::non_negative());
   c.polynomial_max_monomials = static_cast<int>(
       o.integer_or("polynomial_max_monomials", c.polynomial_max_monomials, Range::between(1, 200)));
   c.switching.max_length =

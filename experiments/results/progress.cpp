@@ -36,6 +36,11 @@ void Progress::step(const std::string& detail) {
   print(detail);
 }
 
+void Progress::update(const std::string& detail) {
+  std::lock_guard lock(m_);
+  print(detail);
+}
+
 void Progress::step_with_rate() {
   std::lock_guard lock(m_);
   ++done_;

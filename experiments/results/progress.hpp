@@ -31,6 +31,8 @@ class Progress {
   /// One more step done (or begun): rewrites the line, "\r[k/n] label: detail", padded with
   /// spaces over a longer previous line. Safe to call from several threads.
   void step(const std::string& detail = {});
+  /// The current step's detail changes (a bisection inside a stage): rewrites the line, no step.
+  void update(const std::string& detail);
   /// A step whose detail is the rate so far and the time left at that rate, for many equal
   /// steps (a sweep's points): "[k/n] label: 2.10 per s, 40 s left".
   void step_with_rate();

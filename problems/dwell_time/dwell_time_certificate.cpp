@@ -134,8 +134,12 @@ DwellTimeCertificate certify_dwell_time(const ModeFamily& family, const DwellTim
       c.skipped.push_back("lower_bound: reduced search (cycles of 2, 150 evaluations per cycle, 6 probes) above "
                           "lmi_max_dimension");
     }
+    if (s.time_limit_s <= 0) s.time_limit_s = o.time_limit_s;
     stage("lower bound");
     c.lower_bound = switching_lower_bound(modes, s, names);
+    if (c.lower_bound->cut_short)
+      c.skipped.push_back("lower_bound: cut short by time_limit = " + std::to_string(o.time_limit_s) + " s; " +
+                          std::to_string(c.lower_bound->dwell_time) + " s is witnessed but not bisected to its tolerance");
   }
   // Polynomial Lyapunov functions: bisected between the witnessed lower bound and the best upper
   // bound so far (a certificate at degree 2 lifts to every degree), for the degrees whose power

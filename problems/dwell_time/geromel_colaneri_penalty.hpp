@@ -24,7 +24,7 @@ namespace mast::problems {
 
 struct PenaltyLmiOptions {
   double margin = 1e-6;              // eps, with the normalisation P_i ⪰ I
-  int max_evaluations = 4000;        // of f per T
+  int max_evaluations = 2000;        // of f per T
   double relative_tolerance = 1e-3;  // of the bisection
   double upper_bound = 0;            // s, first bracket end (0: the slowest mode's time constant)
   double lower_bound = 0;            // s, below which nothing can be certified

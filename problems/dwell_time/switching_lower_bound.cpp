@@ -2,7 +2,9 @@
 
 #include <Eigen/Eigenvalues>
 #include <algorithm>
+#include <chrono>
 #include <cmath>
+#include <map>
 #include <memory>
 #include <random>
 #include <stdexcept>
@@ -86,6 +88,8 @@ SwitchingLowerBound switching_lower_bound(const std::vector<Eigen::MatrixXd>& fa
   if (m < 2) return out;  // one mode: no switching, nothing unstable
   const double ceiling = o.tau_max > 0 ? o.tau_max : morse_bound(family, names).dwell_time;
   std::mt19937_64 rng(o.seed);
+  // The unstable intervals last found for each sequence, the continuation's starts.
+  std::map<std::vector<int>, std::vector<double>> unstable_before;
   // Is there an unstable sequence with every interval >= tau? Returns the best found.
   const auto unstable_at = [&](double tau, SwitchingWitness* w) {
     double best = -1e300;
@@ -119,6 +123,13 @@ SwitchingLowerBound switching_lower_bound(const std::vector<Eigen::MatrixXd>& fa
           for (int k = 0; k < length; ++k) start(k) = hi(k) * u(rng);
           solve("nlopt-bobyqa", o.local_evaluations, start);
         }
+        // Continuation: the witness of a smaller tau with its intervals raised to tau. Where the
+        // unstable region is thin, the global search from scratch can miss what this finds.
+        if (const auto it = unstable_before.find(seq); it != unstable_before.end()) {
+          for (int k = 0; k < length; ++k) start(k) = std::max(it->second[k] - tau, 0.0);
+          solve("nlopt-bobyqa", o.local_evaluations, start.cwiseMin(hi));
+        }
+        if (search->best > 0) unstable_before[seq] = search->best_durations;
         out.evaluations += search->evaluations;
         if (search->best > best) {
           best = search->best;
@@ -128,6 +139,7 @@ SwitchingLowerBound switching_lower_bound(const std::vector<Eigen::MatrixXd>& fa
     }
     return best > 0;
   };
+  const auto start = std::chrono::steady_clock::now();
   // Bisection on tau in (0, ceiling]: find an unstable tau first by halving from the ceiling.
   double lo = 0, hi = ceiling;
   SwitchingWitness w;
@@ -145,11 +157,23 @@ SwitchingLowerBound switching_lower_bound(const std::vector<Eigen::MatrixXd>& fa
   // The witness's shortest interval is itself a valid lower bound, often above the probed tau.
   const auto shortest = [](const SwitchingWitness& x) { return *std::min_element(x.durations.begin(), x.durations.end()); };
   lo = std::max(lo, shortest(out.witness));
-  hi = std::max(hi, lo);
-  while (hi - lo > o.relative_tolerance * hi) {
+  if (lo >= hi) hi = std::max(ceiling, lo);
+  for (int step = 0; step < 200 && hi - lo > o.relative_tolerance * hi; ++step) {
+    if (o.time_limit_s > 0 &&
+        std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count() > o.time_limit_s) {
+      out.cut_short = true;  // lo is still witnessed
+      break;
+    }
     const double mid = 0.5 * (lo + hi);
-    if (unstable_at(mid, &w)) lo = std::max(mid, shortest(w)), out.witness = w, hi = std::max(hi, lo);
-    else hi = mid;
+    if (unstable_at(mid, &w)) {
+      lo = std::max(mid, shortest(w));
+      out.witness = w;
+      // A witness at or above hi proves that the search missed there: instability is monotone
+      // in tau, so hi goes back to the ceiling rather than ending the bisection at lo.
+      if (lo >= hi) hi = std::max(ceiling, lo);
+    } else {
+      hi = mid;
+    }
   }
   out.dwell_time = lo;
   return out;

@@ -22,10 +22,11 @@ struct SwitchingLowerBoundOptions {
   double extra_max_factor = 3; // s_k <= factor * tau (longer intervals only help stability)
   int global_evaluations = 400;
   int local_evaluations = 200;
-  int random_starts = 2;
+  int random_starts = 8;
   unsigned seed = 1;
   double relative_tolerance = 1e-4;  // bisection stops at this relative width
   int probes = 12;             // halvings of tau below the ceiling before concluding: none found
+  double time_limit_s = 0;     // wall time of the bisection after the probes (0: none)
 };
 
 struct SwitchingWitness {
@@ -39,6 +40,7 @@ struct SwitchingLowerBound {
   bool found = false;             // an unstable sequence exists for some tau > 0
   SwitchingWitness witness;
   long evaluations = 0;
+  bool cut_short = false;         // the time limit ended the bisection (dwell_time still witnessed)
 };
 
 /// Throws std::invalid_argument for an empty family, sizes that differ, or a non-Hurwitz mode

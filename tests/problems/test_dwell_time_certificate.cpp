@@ -11,6 +11,7 @@
 #include "mast/dynamics/graphs/random_graphs.hpp"
 #include "mast/problems/dwell_time/consensus_family.hpp"
 #include "mast/problems/dwell_time/dwell_time_certificate.hpp"
+#include "mast/problems/dwell_time/random_family.hpp"
 #include "tests/support/property_cases.hpp"
 #include "tests/support/switching_signal.hpp"
 
@@ -122,14 +123,28 @@ TEST(DwellTimeCertificate, FiftyAgentConsensusUsesTheBlocksAndALmiOverTheBasis) 
 }
 
 // Without second-order structure, large modes skip the LMIs and say why.
-TEST(DwellTimeCertificate, LargeUnstructuredFamilySkipsTheLmiWithAReason) {
+TEST(DwellTimeCertificate, LargeUnstructuredFamilyGetsThePenaltyLmiAboveTheSdpSize) {
+  // 14 states, above lmi_max_dimension = 12 and without second-order structure: the LMI comes
+  // from L-BFGS on its penalty and agrees with CSDP's interior-point bisection (both bisected to
+  // their tolerances, 1e-3 and 1e-6 relative; the penalty's misses near the threshold can only
+  // raise its bound).
   std::mt19937_64 rng(4046);
-  const auto family = mp::mode_family({random_hurwitz(rng, 14), random_hurwitz(rng, 14)});
+  const auto family = mp::mode_family(mp::random_oscillatory_modes(rng, 14, 2));
   auto o = quick();
   o.lower_bound = false;
   const auto cert = mp::certify_dwell_time(family, o);
-  EXPECT_FALSE(cert.lmi.has_value());
+  ASSERT_TRUE(cert.lmi.has_value());
+  EXPECT_TRUE(cert.lmi->certificate.check.passed());
+  EXPECT_NE(cert.lmi_basis.find("L-BFGS"), std::string::npos) << cert.lmi_basis;
+  const auto interior = mp::geromel_colaneri_bound(family.modes);
+  EXPECT_GE(cert.lmi->dwell_time, interior.dwell_time * (1 - 1e-6));
+  EXPECT_LE(cert.lmi->dwell_time, interior.dwell_time * 1.01);
   ASSERT_FALSE(cert.skipped.empty());
-  EXPECT_NE(cert.skipped.front().find("dimension 14"), std::string::npos) << cert.skipped.front();
-  EXPECT_NE(cert.skipped.front().find("no second-order structure"), std::string::npos) << cert.skipped.front();
+  EXPECT_NE(cert.skipped.back().find("common_lyapunov: not run"), std::string::npos) << cert.skipped.back();
+  o.penalty_max_dimension = 13;  // below the family: skipped, with the reason
+  const auto skipped = mp::certify_dwell_time(family, o);
+  EXPECT_FALSE(skipped.lmi.has_value());
+  ASSERT_FALSE(skipped.skipped.empty());
+  EXPECT_NE(skipped.skipped.front().find("dimension 14"), std::string::npos) << skipped.skipped.front();
+  EXPECT_NE(skipped.skipped.front().find("no second-order structure"), std::string::npos) << skipped.skipped.front();
 }

@@ -8,10 +8,12 @@
 #include <random>
 #include <unsupported/Eigen/MatrixFunctions>
 
+#include "mast/problems/dwell_time/certificate_check.hpp"
 #include "mast/problems/dwell_time/dwell_time_certificate.hpp"
+#include "mast/problems/dwell_time/lyapunov_certificate.hpp"
 #include "mast/problems/dwell_time/polynomial_lyapunov_bound.hpp"
 #include "mast/problems/dwell_time/power_vector.hpp"
-#include "tests/support/oscillatory_family.hpp"
+#include "mast/problems/dwell_time/random_family.hpp"
 #include "tests/support/property_cases.hpp"
 
 namespace mp = mast::problems;
@@ -36,7 +38,7 @@ mp::DwellTimeCertificateOptions degrees(std::vector<int> halves) {
 TEST(PolynomialLyapunov, DegreeTwoIsTheGeromelColaneriLmi) {
   std::mt19937_64 rng(21);
   std::vector<std::vector<Eigen::MatrixXd>> families = {classic_pair()};
-  for (int k = 0; k < 3; ++k) families.push_back(mast::testing::oscillatory_family(rng, 2 + k % 2, 2));
+  for (int k = 0; k < 3; ++k) families.push_back(mp::random_oscillatory_modes(rng, 2 + k % 2, 2));
   for (std::size_t f = 0; f < families.size(); ++f) {
     const auto lmi = mp::geromel_colaneri_bound(families[f]);
     mp::PolynomialLyapunovOptions o;
@@ -72,7 +74,7 @@ TEST(PolynomialLyapunov, BoundsFallWithTheDegreeAndStayAboveTheWitness) {
   int with_witness = 0;
   for (int f = 0; f < families; ++f) {
     const int n = 2 + f % 2;
-    const auto family = mp::mode_family(mast::testing::oscillatory_family(rng, n, 2));
+    const auto family = mp::mode_family(mp::random_oscillatory_modes(rng, n, 2));
     const auto cert = mp::certify_dwell_time(family, degrees(n == 2 ? std::vector<int>{2, 3, 4} : std::vector<int>{2, 3}));
     ASSERT_TRUE(cert.lmi.has_value()) << "family " << f;
     const double lower = cert.lower_bound && cert.lower_bound->found ? cert.lower_bound->dwell_time : 0;
@@ -100,7 +102,7 @@ TEST(PolynomialLyapunov, SignalsRespectingTheBoundDecay) {
   int tested = 0;
   for (int f = 0; f < families; ++f) {
     const int n = 2 + f % 2;
-    const auto modes = f == 0 ? classic_pair() : mast::testing::oscillatory_family(rng, n, 2);
+    const auto modes = f == 0 ? classic_pair() : mp::random_oscillatory_modes(rng, n, 2);
     const auto cert = mp::certify_dwell_time(mp::mode_family(modes), degrees({3}));
     if (cert.common_lyapunov && cert.common_lyapunov->feasible) continue;  // no dwell time to respect
     ASSERT_EQ(cert.polynomial.size(), 1u) << "family " << f << ": " << (cert.skipped.empty() ? "" : cert.skipped[0]);
@@ -148,4 +150,36 @@ TEST(PolynomialLyapunov, CheckRejectsAChangedCertificate) {
   EXPECT_GE(early.max_eig_jump, 0);
   EXPECT_THROW(mp::polynomial_lyapunov_bound({modes[0]}, 2, {}), std::invalid_argument);
   EXPECT_THROW(mp::polynomial_lyapunov_bound(modes, 0, {}), std::invalid_argument);
+}
+
+TEST(PolynomialLyapunov, CertificatesOfEveryDegreeAreVerifiedRigorously) {
+  // The certificates certify writes are proven by the interval and rational checker, and the
+  // same certificate with T lowered below the witness is rejected at a switch.
+  const auto family = mp::mode_family(classic_pair());
+  const auto cert = mp::certify_dwell_time(family, degrees({2, 3}));
+  const auto certificates = mp::lyapunov_certificates(family, cert);
+  ASSERT_EQ(certificates.size(), 3u);  // the LMI and degrees 4 and 6
+  for (const auto& c : certificates) {
+    const auto verdict = mp::verify_certificate(c);
+    EXPECT_TRUE(verdict.verified) << c.method << " degree " << 2 * c.half_degree << ": " << verdict.smallest_at;
+    EXPECT_GT(verdict.smallest_margin, 0);
+    auto early = c;
+    early.dwell_time = 2.0;  // below the witnessed 2.7077 s: no function can certify it
+    const auto rejected = mp::verify_certificate(early);
+    EXPECT_FALSE(rejected.verified);
+    ASSERT_TRUE(rejected.first_failure.has_value());
+    EXPECT_NE(rejected.first_failure->name.find("switch"), std::string::npos) << rejected.first_failure->name;
+  }
+}
+
+TEST(PolynomialLyapunov, TimeLimitCutsTheBisectionShortAndSaysSo) {
+  auto o = degrees({3});
+  o.time_limit_s = 1e-9;  // every check of the clock is past it: each search keeps its first certified T
+  const auto cert = mp::certify_dwell_time(mp::mode_family(classic_pair()), o);
+  ASSERT_TRUE(cert.lmi.has_value());
+  EXPECT_TRUE(cert.lmi->cut_short);
+  EXPECT_TRUE(cert.lmi->certificate.check.passed());
+  bool said = false;
+  for (const auto& s : cert.skipped) said = said || s.find("lmi: cut short by time_limit") != std::string::npos;
+  EXPECT_TRUE(said);
 }
