@@ -114,3 +114,35 @@ TEST(CertifyCommand, ShippedSmallExamplesAllCertify) {
     EXPECT_GE(j["dwell_time"].get<double>(), j["lower_bound"].is_null() ? 0.0 : j["lower_bound"].get<double>()) << name;
   }
 }
+
+TEST(CertifyCommand, BoundsChoosesWhatIsComputedAndPolynomialDegreesAreReported) {
+  const auto file = write("pair_bounds.toml",
+                          "[[modes]]\nA = [[0.0, 1.0], [-10.0, -1.0]]\n[[modes]]\nA = [[0.0, 1.0], [-0.1, -0.5]]\n"
+                          "[certificate]\npolynomial_degrees = [4, 6]\n");
+  const auto all = mast::testing::run_mast("certify " + file.string() + " --json", true);
+  ASSERT_EQ(all.code, 0) << all.out << all.err;
+  const auto j = nlohmann::json::parse(all.out);
+  ASSERT_EQ(j["polynomial"].size(), 2u);
+  EXPECT_EQ(j["polynomial"][0]["degree"], 4);
+  EXPECT_EQ(j["polynomial"][1]["degree"], 6);
+  EXPECT_LT(j["polynomial"][1]["dwell_time"].get<double>(), j["lmi"].get<double>());
+  EXPECT_EQ(j["best"], "polynomial");
+  const auto some = mast::testing::run_mast("certify " + file.string() + " --json --bounds morse,lmi", true);
+  ASSERT_EQ(some.code, 0) << some.out << some.err;
+  const auto k = nlohmann::json::parse(some.out);
+  EXPECT_TRUE(k["lyapunov"].is_null());
+  EXPECT_TRUE(k["lower_bound"].is_null());
+  EXPECT_TRUE(k["polynomial"].empty());
+  EXPECT_NEAR(k["lmi"].get<double>(), j["lmi"].get<double>(), 1e-12);
+  const auto bad = mast::testing::run_mast("certify " + file.string() + " --bounds morse,sos");
+  EXPECT_EQ(bad.code, 2) << bad.out;
+  EXPECT_NE(bad.out.find("unknown bound 'sos'"), std::string::npos) << bad.out;
+  const auto odd = write("pair_odd.toml",
+                         "[[modes]]\nA = [[0.0, 1.0], [-10.0, -1.0]]\n[[modes]]\nA = [[0.0, 1.0], [-0.1, -0.5]]\n"
+                         "[certificate]\npolynomial_degrees = [4, 5]\n");
+  const auto r = mast::testing::run_mast("certify " + odd.string());
+  EXPECT_EQ(r.code, 2) << r.out;
+  EXPECT_NE(r.out.find("polynomial_degrees[1]"), std::string::npos) << r.out;
+  fs::remove(file);
+  fs::remove(odd);
+}
