@@ -8,6 +8,7 @@
 #include <stdexcept>
 #include <unsupported/Eigen/MatrixFunctions>
 
+#include "mast/problems/dwell_time/dwell_time_bisection.hpp"
 #include "mast/problems/dwell_time/morse_bound.hpp"
 #include "mast/solvers/sdp/lmi_problem.hpp"
 
@@ -204,7 +205,7 @@ GeromelColaneriTest geromel_colaneri_test(const std::vector<Eigen::MatrixXd>& mo
   return out;
 }
 
-// Feasibility is monotone in T: if P_i certify T, they certify every T' = T + s, because
+// Feasibility is monotone in T (bisect_dwell_time): if P_i certify T, they certify every T' = T + s, because
 //   exp(A_i'T') P_j exp(A_i T') = exp(A_i's) [exp(A_i'T) P_j exp(A_i T)] exp(A_i s)
 //                               ≺ exp(A_i's) P_i exp(A_i s) ⪯ P_i,
 // the last step since d/ds exp(A_i's) P_i exp(A_i s) = exp(A_i's)(A_i'P_i + P_i A_i)exp(A_i s) ≺ 0.
@@ -220,12 +221,7 @@ GeromelColaneriBound geromel_colaneri_bound(const std::vector<Eigen::MatrixXd>& 
     throw std::invalid_argument("Geromel-Colaneri: need relative_tolerance > 0, a finite upper_bound >= 0 "
                                 "and max_doublings, max_bisections >= 0");
   GeromelColaneriBound out;
-  const auto start = std::chrono::steady_clock::now();
-  const auto out_of_time = [&] {
-    return o.time_limit_s > 0 &&
-           std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count() > o.time_limit_s;
-  };
-  const auto test = [&](double tau) {
+  const std::function<GeromelColaneriTest(double)> test = [&](double tau) {
     auto r = geromel_colaneri_test(modes, tau, o, names);
     ++out.solves;
     out.total_iterations += r.iterations;
@@ -248,41 +244,22 @@ GeromelColaneriBound geromel_colaneri_bound(const std::vector<Eigen::MatrixXd>& 
   // dwell time though not necessarily one these LMIs certify), else the slowest mode's time
   // constant; either is doubled until certified. (Computing the Morse bound here would cost
   // seconds; one LMI solve costs about a millisecond for small modes.)
-  double hi = o.upper_bound;
-  if (!(hi > 0)) {
-    for (const auto& a : modes) hi = std::max(hi, 1 / -spectral_abscissa(a));
-  }
-  GeromelColaneriTest at_hi = test(hi);
-  double lo = 0;
-  for (int k = 0; !at_hi.certified; ++k) {
-    if (k == o.max_doublings || out_of_time()) {
-      std::ostringstream m;
-      m << "Geromel-Colaneri: no certificate up to T = " << hi << " s after " << k << " doublings of the upper bound"
-        << (out_of_time() ? " (time limit reached)" : "") << " (last solve: " << at_hi.message << ", margin "
-        << at_hi.margin << ")";
-      throw std::runtime_error(m.str());
-    }
-    lo = hi;
-    hi *= 2;
-    at_hi = test(hi);
-  }
-  for (int k = 0; k < o.max_bisections && hi - lo > o.relative_tolerance * hi; ++k) {
-    if (out_of_time()) {
-      out.cut_short = true;
-      break;
-    }
-    const double mid = 0.5 * (lo + hi);
-    auto r = test(mid);
-    if (r.certified) {
-      hi = mid;
-      at_hi = std::move(r);
-    } else {
-      lo = mid;
-    }
-  }
-  out.dwell_time = hi;
-  out.uncertified_below = lo;
-  out.certificate = std::move(at_hi);
+  DwellTimeBisection b;
+  b.what = "Geromel-Colaneri";
+  b.upper_bound = o.upper_bound > 0 ? o.upper_bound : slowest_time_constant(modes);
+  b.max_doublings = o.max_doublings;
+  b.relative_tolerance = o.relative_tolerance;
+  b.max_bisections = o.max_bisections;
+  b.time_limit_s = o.time_limit_s;
+  auto r = bisect_dwell_time<GeromelColaneriTest>(b, test, [](const GeromelColaneriTest& t) {
+    std::ostringstream m;
+    m << t.message << ", margin " << t.margin;
+    return m.str();
+  });
+  out.dwell_time = r.certified;
+  out.uncertified_below = r.uncertified_below;
+  out.cut_short = r.cut_short;
+  out.certificate = std::move(r.at);
   return out;
 }
 

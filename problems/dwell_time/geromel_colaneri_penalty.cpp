@@ -9,6 +9,7 @@
 #include <stdexcept>
 #include <unsupported/Eigen/MatrixFunctions>
 
+#include "mast/problems/dwell_time/dwell_time_bisection.hpp"
 #include "mast/problems/dwell_time/lyapunov_equation.hpp"
 #include "mast/problems/dwell_time/mode_family.hpp"
 #include "mast/problems/dwell_time/morse_bound.hpp"
@@ -148,18 +149,14 @@ PenaltyLmiBound geromel_colaneri_penalty_bound(const std::vector<Eigen::MatrixXd
   if (!(o.relative_tolerance > 0) || !(o.margin > 0) || o.max_evaluations < 1 || !(o.time_limit_s >= 0))
     throw std::invalid_argument("Geromel-Colaneri (penalty): need relative_tolerance > 0, margin > 0, "
                                 "max_evaluations >= 1 and time_limit_s >= 0");
-  const auto start = std::chrono::steady_clock::now();
-  const auto out_of_time = [&] {
-    return o.time_limit_s > 0 &&
-           std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count() > o.time_limit_s;
-  };
   PenaltyLmiBound out;
-  std::vector<Eigen::MatrixXd> warm;
-  const auto test = [&](double tau) {
+  std::vector<Eigen::MatrixXd> warm;  // the last certified P_i: the next T starts from them
+  const std::function<PenaltyLmiTest(double)> test = [&](double tau) {
     auto r = geromel_colaneri_penalty_test(modes, tau, o, warm);
     ++out.bound.solves;
     out.evaluations += r.evaluations;
     out.bound.total_iterations += r.evaluations;
+    if (r.certified) warm = r.p;
     if (o.on_step) {
       std::ostringstream s;
       s << "T = " << tau << " s " << (r.certified ? "certified" : "not certified") << " (" << r.evaluations
@@ -168,40 +165,21 @@ PenaltyLmiBound geromel_colaneri_penalty_bound(const std::vector<Eigen::MatrixXd
     }
     return r;
   };
-  double hi = o.upper_bound;
-  if (!(hi > 0)) {
-    for (const auto& a : modes) hi = std::max(hi, 1 / -spectral_abscissa(a));
-  }
-  double lo = std::min(o.lower_bound, hi);
-  PenaltyLmiTest at_hi = test(hi);
-  for (int k = 0; !at_hi.certified; ++k) {
-    if (k == o.max_doublings || out_of_time()) {
-      std::ostringstream s;
-      s << "Geromel-Colaneri (penalty): no certificate up to T = " << hi << " s after " << k << " doublings"
-        << (out_of_time() ? " (time limit reached)" : "") << " (last: penalty " << at_hi.penalty << ", "
-        << at_hi.message << ")";
-      throw std::runtime_error(s.str());
-    }
-    lo = hi;
-    hi *= 2;
-    at_hi = test(hi);
-  }
-  warm = at_hi.p;
-  while (hi - lo > o.relative_tolerance * hi) {
-    if (out_of_time()) {
-      out.cut_short = true;
-      break;
-    }
-    const double mid = 0.5 * (lo + hi);
-    auto r = test(mid);
-    if (r.certified) {
-      hi = mid;
-      at_hi = std::move(r);
-      warm = at_hi.p;
-    } else {
-      lo = mid;
-    }
-  }
+  DwellTimeBisection bisection;
+  bisection.what = "Geromel-Colaneri (penalty)";
+  bisection.upper_bound = o.upper_bound > 0 ? o.upper_bound : slowest_time_constant(modes);
+  bisection.lower_bound = o.lower_bound;
+  bisection.max_doublings = o.max_doublings;
+  bisection.relative_tolerance = o.relative_tolerance;
+  bisection.time_limit_s = o.time_limit_s;
+  auto r = bisect_dwell_time<PenaltyLmiTest>(bisection, test, [](const PenaltyLmiTest& t) {
+    std::ostringstream m;
+    m << "penalty " << t.penalty << ", " << t.message;
+    return m.str();
+  });
+  out.cut_short = r.cut_short;
+  const PenaltyLmiTest& at_hi = r.at;
+  const double hi = r.certified, lo = r.uncertified_below;
   auto& b = out.bound;
   b.dwell_time = hi;
   b.uncertified_below = lo;

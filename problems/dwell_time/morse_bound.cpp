@@ -55,6 +55,12 @@ double log_norm_exp(const Eigen::MatrixXd& a, double t) {
 
 double spectral_abscissa(const Eigen::MatrixXd& a) { return a.eigenvalues().real().maxCoeff(); }
 
+double slowest_time_constant(const std::vector<Eigen::MatrixXd>& modes) {
+  double out = 0;
+  for (const auto& a : modes) out = std::max(out, 1 / -spectral_abscissa(a));
+  return out;
+}
+
 void require_hurwitz(const Eigen::MatrixXd& a, const std::string& name) {
   if (a.rows() != a.cols() || a.rows() < 1 || !a.allFinite())
     throw std::invalid_argument(name + ": the matrix must be square, non-empty and finite");

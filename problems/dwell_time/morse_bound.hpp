@@ -26,6 +26,9 @@ struct MorseBound {
 /// Spectral abscissa max Re(lambda(A)).
 double spectral_abscissa(const Eigen::MatrixXd& a);
 
+/// max_s 1 / -a(A_s), s: the first bracket end of the dwell-time bisections.
+double slowest_time_constant(const std::vector<Eigen::MatrixXd>& modes);
+
 /// Throws std::invalid_argument naming `name` and the rightmost eigenvalue when A is not square
 /// or not Hurwitz.
 void require_hurwitz(const Eigen::MatrixXd& a, const std::string& name);

@@ -9,6 +9,7 @@
 #include <stdexcept>
 #include <unsupported/Eigen/MatrixFunctions>
 
+#include "mast/problems/dwell_time/dwell_time_bisection.hpp"
 #include "mast/problems/dwell_time/mode_family.hpp"
 #include "mast/problems/dwell_time/morse_bound.hpp"
 #include "mast/problems/dwell_time/power_vector.hpp"
@@ -191,8 +192,7 @@ PolynomialLyapunovTest polynomial_lyapunov_test(const std::vector<Eigen::MatrixX
 }
 
 // Feasibility is monotone in T for the same reason as for the LMI (geromel_colaneri.cpp): the
-// flow condition carries a certificate at T to every T' > T. The bisection keeps "hi is
-// certified" and returns hi.
+// flow condition carries a certificate at T to every T' > T.
 PolynomialLyapunovBound polynomial_lyapunov_bound(const std::vector<Eigen::MatrixXd>& modes, int half_degree,
                                                   const PolynomialLyapunovOptions& o,
                                                   const std::vector<std::string>& names) {
@@ -210,7 +210,7 @@ PolynomialLyapunovBound polynomial_lyapunov_bound(const std::vector<Eigen::Matri
   const int d = l.power.size();
   const int m = static_cast<int>(modes.size());
   out.unknowns = 1 + m * d * (d + 1) / 2 + m * m * static_cast<int>(l.slacks.size());
-  const auto test = [&](double tau) {
+  const std::function<PolynomialLyapunovTest(double)> test = [&](double tau) {
     auto r = test_lifted(modes, l, tau, o);
     ++out.solves;
     out.total_iterations += r.iterations;
@@ -221,42 +221,23 @@ PolynomialLyapunovBound polynomial_lyapunov_bound(const std::vector<Eigen::Matri
     }
     return r;
   };
-  const auto out_of_time = [&] { return o.time_limit_s > 0 && elapsed() > o.time_limit_s; };
-  double hi = o.upper_bound;
-  if (!(hi > 0)) {
-    for (const auto& a : modes) hi = std::max(hi, 1 / -spectral_abscissa(a));
-  }
-  double lo = std::min(o.lower_bound, hi);
-  PolynomialLyapunovTest at_hi = test(hi);
-  for (int k = 0; !at_hi.certified; ++k) {
-    if (k == o.max_doublings || out_of_time()) {
-      std::ostringstream s;
-      s << "polynomial Lyapunov bound of degree " << 2 * half_degree << ": no certificate up to T = " << hi << " s after "
-        << k << " doublings" << (out_of_time() ? " (time limit reached)" : "") << " (last solve: " << at_hi.message
-        << ", margin " << at_hi.margin << ")";
-      throw std::runtime_error(s.str());
-    }
-    lo = hi;
-    hi *= 2;
-    at_hi = test(hi);
-  }
-  for (int k = 0; k < o.max_bisections && hi - lo > o.relative_tolerance * hi; ++k) {
-    if (out_of_time()) {
-      out.cut_short = true;
-      break;
-    }
-    const double mid = 0.5 * (lo + hi);
-    auto r = test(mid);
-    if (r.certified) {
-      hi = mid;
-      at_hi = std::move(r);
-    } else {
-      lo = mid;
-    }
-  }
-  out.dwell_time = hi;
-  out.uncertified_below = lo;
-  out.certificate = std::move(at_hi);
+  DwellTimeBisection b;
+  b.what = "polynomial Lyapunov bound of degree " + std::to_string(2 * half_degree);
+  b.upper_bound = o.upper_bound > 0 ? o.upper_bound : slowest_time_constant(modes);
+  b.lower_bound = o.lower_bound;
+  b.max_doublings = o.max_doublings;
+  b.relative_tolerance = o.relative_tolerance;
+  b.max_bisections = o.max_bisections;
+  b.time_limit_s = o.time_limit_s;
+  auto r = bisect_dwell_time<PolynomialLyapunovTest>(b, test, [](const PolynomialLyapunovTest& t) {
+    std::ostringstream m;
+    m << t.message << ", margin " << t.margin;
+    return m.str();
+  });
+  out.dwell_time = r.certified;
+  out.uncertified_below = r.uncertified_below;
+  out.cut_short = r.cut_short;
+  out.certificate = std::move(r.at);
   out.wall_time_s = elapsed();
   return out;
 }

@@ -4,6 +4,9 @@
 //                            well under a second.
 //   Certify_FiftyAgents      consensus of 50 agents over two random connected graphs (Laplacian
 //                            form, damping 1, disagreement dimension 98); target within a minute.
+//   Certify_RandomPair/n     two random n-state modes with a dwell-time gap (random_family.hpp),
+//                            n = 5..40; DwellLarge_RandomPair/100 by name (minutes); targets
+//                            under 60 s at n = 40 and 10 minutes at n = 100.
 // Baselines in the same process: one 2x2 (resp. 98x98) matrix exponential plus an eigenvalue
 // solve, the unit of work of the lower-bound search.
 //   Gemm_System98 / Gemm_Eigen98   one 98x98 dgemm_ through the system BLAS, and through Eigen as
@@ -20,6 +23,7 @@
 #include "mast/dynamics/graphs/random_graphs.hpp"
 #include "mast/problems/dwell_time/consensus_family.hpp"
 #include "mast/problems/dwell_time/dwell_time_certificate.hpp"
+#include "mast/problems/dwell_time/random_family.hpp"
 #include "mast/solvers/sdp/csdp_gemm.hpp"
 
 extern "C" void dgemm_(const char* transa, const char* transb, const int* m, const int* n, const int* k,
@@ -68,6 +72,22 @@ void Certify_FiftyAgents(benchmark::State& state) {
   state.counters["dwell_time_s"] = t;
 }
 
+// A generic family of two random n-state modes (random_family.hpp, seed 1): above
+// lmi_max_dimension the Lyapunov bound uses the Lyapunov equation and the LMI L-BFGS on its
+// penalty. Counters: each stage's seconds, the bounds, and the dimension.
+void Certify_RandomPair(benchmark::State& state) {
+  const int n = static_cast<int>(state.range(0));
+  std::mt19937_64 rng(1);
+  const auto family = mp::mode_family(mp::random_oscillatory_modes(rng, n, 2));
+  mp::DwellTimeCertificate c;
+  for (auto _ : state) c = mp::certify_dwell_time(family);
+  for (const auto& [stage, seconds] : c.stage_seconds) state.counters[stage + "_s"] = seconds;
+  state.counters["dwell_time_s"] = c.dwell_time;
+  state.counters["lower_bound_s"] = c.lower_bound ? c.lower_bound->dwell_time : 0;
+}
+
+void DwellLarge_RandomPair(benchmark::State& state) { Certify_RandomPair(state); }
+
 void gemm98(benchmark::State& state, bool eigen) {
   const int n = 98;
   const Eigen::MatrixXd a = Eigen::MatrixXd::Random(n, n), b = Eigen::MatrixXd::Random(n, n);
@@ -92,3 +112,6 @@ BENCHMARK(DwellBaseline_TwoByTwo)->Unit(benchmark::kMicrosecond);
 BENCHMARK(DwellBaseline_NinetyEight)->Unit(benchmark::kMicrosecond);
 BENCHMARK(Certify_TwoByTwoPair)->Unit(benchmark::kMillisecond);
 BENCHMARK(Certify_FiftyAgents)->Unit(benchmark::kMillisecond)->Iterations(1);
+// Dimension 100 takes minutes: DwellLarge_RandomPair/100 runs only when asked for by name.
+BENCHMARK(Certify_RandomPair)->Unit(benchmark::kMillisecond)->Iterations(1)->Arg(5)->Arg(10)->Arg(20)->Arg(40);
+BENCHMARK(DwellLarge_RandomPair)->Unit(benchmark::kMillisecond)->Iterations(1)->Arg(100);
