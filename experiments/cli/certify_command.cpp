@@ -69,6 +69,7 @@ int run_certify_command(const CertifyArgs& args) {
   const auto j = certificate_json(cfg.family, c);
   if (args.json) {
     nlohmann::json out = j;
+    out.update(certificate_timing_json(c));
     out["provenance"] = provenance(read_file(args.file).value_or(""), 0);  // the mode family is the config
     out["schema_version"] = schema_version;
     std::cout << std::setprecision(10) << out.dump(2) << "\n";

@@ -15,7 +15,7 @@ namespace mast::experiments::python {
 namespace {
 
 py::object certify(const py::sequence& modes, const std::vector<std::string>& names, bool lyapunov, bool lmi,
-                   bool lower_bound, int lmi_max_dimension) {
+                   bool lower_bound, int lmi_max_dimension, const std::vector<int>& polynomial_degrees) {
   std::vector<Eigen::MatrixXd> matrices;
   for (std::size_t i = 0; i < modes.size(); ++i) {
     matrices.push_back(square_matrix(modes[i], "modes[" + std::to_string(i) + "]"));
@@ -28,13 +28,22 @@ py::object certify(const py::sequence& modes, const std::vector<std::string>& na
   options.lmi = lmi;
   options.lower_bound = lower_bound;
   options.lmi_max_dimension = lmi_max_dimension;
+  options.polynomial_half_degrees.clear();
+  for (int degree : polynomial_degrees) {
+    if (degree < 4 || degree > 12 || degree % 2 != 0)
+      throw py::value_error("polynomial_degrees: " + std::to_string(degree) +
+                            " must be an even degree from 4 to 12 (degree 2 is the LMI)");
+    options.polynomial_half_degrees.push_back(degree / 2);
+  }
   const problems::ModeFamily family = problems::mode_family(std::move(matrices), names);
   problems::DwellTimeCertificate c;
   {
     py::gil_scoped_release release;
     c = problems::certify_dwell_time(family, options);
   }
-  return to_python(experiments::certificate_json(family, c));
+  nlohmann::json j = experiments::certificate_json(family, c);
+  j.update(experiments::certificate_timing_json(c));
+  return to_python(j);
 }
 
 double spectral_radius(const py::handle& laplacian, double damping, double period) {
@@ -62,15 +71,16 @@ py::dict critical(const py::handle& laplacian, double damping, double max_period
 void bind_dwell_time(py::module_& m) {
   m.def("certify", &certify, py::arg("modes"), py::kw_only(), py::arg("names") = std::vector<std::string>{},
         py::arg("lyapunov") = true, py::arg("lmi") = true, py::arg("lower_bound") = true,
-        py::arg("lmi_max_dimension") = 12,
+        py::arg("lmi_max_dimension") = 12, py::arg("polynomial_degrees") = std::vector<int>{4, 6, 8, 10},
         R"(Dwell-time certificates of the switched system x' = A_s x, s switching among `modes`
 (square NumPy matrices, each Hurwitz), as `mast certify --json` gives them:
 
-morse, lyapunov, lmi (Geromel-Colaneri), lower_bound (s; None where not computed),
+morse, lyapunov, lmi (Geromel-Colaneri), polynomial (per degree in polynomial_degrees: degree,
+dwell_time, monomials, unknowns, margin, check), lower_bound (s; None where not computed),
 common_lyapunov (feasible, margin, status, check), witness (the unstable periodic switching
 behind the lower bound: modes, durations, spectral_radius), lmi_certificate (margin, status,
 check of the P_i by eigenvalues), dwell_time (the smallest upper bound), best, status, skipped
-(what was not computed, and why) and per-mode details. The LMIs are skipped above
+(what was not computed, and why), stage_seconds and per-mode details. The LMIs are skipped above
 lmi_max_dimension states. Raises ValueError for a malformed family (the message names the mode).)");
   m.def("sampled_consensus_spectral_radius", &spectral_radius, py::arg("laplacian"), py::arg("damping_per_s"),
         py::arg("period_s"),

@@ -49,7 +49,6 @@ nlohmann::json certificate_json(const problems::ModeFamily& family, const proble
                                {"status", solvers::to_string(b.certificate.status)},
                                {"solves", b.solves},
                                {"cut_short", b.cut_short},
-                               {"wall_time_s", b.wall_time_s},
                                {"check", {{"min_eig_p", b.certificate.check.min_eig_p},
                                           {"max_eig_flow", b.certificate.check.max_eig_flow},
                                           {"max_eig_jump", b.certificate.check.max_eig_jump},
@@ -76,7 +75,13 @@ nlohmann::json certificate_json(const problems::ModeFamily& family, const proble
   j["status"] = c.status;
   j["lmi_basis"] = c.lmi_basis.empty() ? json() : json(c.lmi_basis);
   j["skipped"] = c.skipped;
-  j["stage_seconds"] = json::object();
+
+  return j;
+}
+
+nlohmann::json certificate_timing_json(const problems::DwellTimeCertificate& c) {
+  nlohmann::json j;
+  j["stage_seconds"] = nlohmann::json::object();
   for (const auto& [stage, seconds] : c.stage_seconds) j["stage_seconds"][stage] = seconds;
   return j;
 }

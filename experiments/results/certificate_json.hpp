@@ -11,4 +11,8 @@ namespace mast::experiments {
 /// status (null where not computed), dwell_time, best, skipped and per-mode details.
 nlohmann::json certificate_json(const problems::ModeFamily& family, const problems::DwellTimeCertificate& c);
 
+/// {"stage_seconds": {stage: s}}: wall times, kept apart from certificate_json so that the results
+/// of a run stay reproducible (for `mast certify --json` and the Python certify).
+nlohmann::json certificate_timing_json(const problems::DwellTimeCertificate& c);
+
 }  // namespace mast::experiments

@@ -1,5 +1,6 @@
 #include "mast/problems/dwell_time/geromel_colaneri_penalty.hpp"
 
+#include <Eigen/Cholesky>
 #include <Eigen/Eigenvalues>
 #include <chrono>
 #include <cmath>
@@ -27,7 +28,11 @@ struct NegativePart {
 };
 
 NegativePart negative_part(const Eigen::MatrixXd& c) {
-  const Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd> eig(0.5 * (c + c.transpose()));
+  const Eigen::MatrixXd sym = 0.5 * (c + c.transpose());
+  // Most blocks are positive definite once the minimiser gets close: a Cholesky factorisation,
+  // several times cheaper than the eigendecomposition, shows that their negative part is zero.
+  if (Eigen::LLT<Eigen::MatrixXd>(sym).info() == Eigen::Success) return {};
+  const Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd> eig(sym);
   const Eigen::VectorXd lambda = eig.eigenvalues().cwiseMin(0.0);
   NegativePart out;
   out.squared_norm = lambda.squaredNorm();

@@ -94,7 +94,9 @@ int main() {
         "certificate: lower bound = " + std::to_string(c.lower_bound ? c.lower_bound->dwell_time : NAN));
   check(c.common_lyapunov.has_value() && !c.common_lyapunov->feasible, "certificate: no common Lyapunov function");
   check(c.lmi && c.lmi->certificate.check.passed(), "certificate: the P_i check by eigenvalues");
-  check(near(c.dwell_time, c.lmi ? c.lmi->dwell_time : 0, 0) && c.best == "lmi", "certificate: best is the LMI");
+  check(c.best == "polynomial" && !c.polynomial.empty() && c.lmi && c.dwell_time < c.lmi->dwell_time &&
+            c.dwell_time >= c.lower_bound->dwell_time,
+        "certificate: best is a polynomial Lyapunov function, between the witness and the LMI");
   // The rigorous check of the same P_i: the library's GMP and Boost.Interval stay inside it.
   const auto lyapunov = mast::problems::lyapunov_certificates(family, c);
   check(!lyapunov.empty() && mast::problems::verify_certificate(lyapunov.back()).verified,

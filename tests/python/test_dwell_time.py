@@ -20,7 +20,10 @@ def test_classic_pair_numbers(classic):
     assert classic["lmi"] == pytest.approx(2.75084, abs=1e-4)
     assert classic["lower_bound"] == pytest.approx(2.70773, abs=1e-3)
     assert classic["lower_bound"] <= classic["lmi"] <= classic["morse"]
-    assert classic["best"] == "lmi" and classic["dwell_time"] == classic["lmi"]
+    assert [p["degree"] for p in classic["polynomial"]] == [4, 6, 8, 10]
+    assert classic["best"] == "polynomial"
+    assert classic["dwell_time"] == min(p["dwell_time"] for p in classic["polynomial"])
+    assert classic["lower_bound"] <= classic["dwell_time"] <= classic["lower_bound"] * 1.001
     assert classic["common_lyapunov"]["feasible"] is False
     assert classic["lmi_certificate"]["check"]["passed"] is True
     assert classic["witness"]["modes"][0] == "stiff"
@@ -51,7 +54,7 @@ def test_numpy_products_are_right_after_an_lmi_solve(classic):
 
 def test_options_skip_bounds_and_report_it():
     c = mast.certify([A1, A2], lmi=False, lower_bound=False, lyapunov=False)
-    assert c["lmi"] is None and c["lower_bound"] is None and c["lyapunov"] is None
+    assert c["lmi"] is None and c["lower_bound"] is None and c["lyapunov"] is None and c["polynomial"] == []
     assert c["best"] == "morse" and c["morse"] > 0
 
 
