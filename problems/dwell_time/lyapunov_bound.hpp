@@ -34,7 +34,7 @@ struct LyapunovBound {
 /// Throws std::runtime_error naming the mode when no SDP at any chi returns a usable P. A mode
 /// (or block) larger than sdp_max_dimension takes P from the Lyapunov equation
 /// (A + chi I)'P + P (A + chi I) = -I instead of the SDP, O(n^3) per chi: the SDP over n(n+1)/2
-/// unknowns took minutes per chi at n = 40. That P is valid for chi, not the best-conditioned one,
+/// unknowns ran for more than ten minutes on a 40-state pair without finishing. That P is valid for chi, not the best-conditioned one,
 /// so the bound can be larger than the SDP's.
 LyapunovModeBound lyapunov_bound(const Eigen::MatrixXd& a, const std::string& name = "mode",
                                  int sdp_max_dimension = 12);
