@@ -19,26 +19,81 @@ using RationalMatrix = std::vector<std::vector<mpq_class>>;
 // Every finite double is a dyadic rational, and mpq_class converts it exactly.
 mpq_class exact(double x) { return mpq_class(x); }
 
-/// LDL' without pivoting: a symmetric S is positive definite iff every pivot is positive (the
-/// pivots are the ratios of consecutive leading principal minors, Sylvester's criterion).
-bool ldl_pivots_positive(RationalMatrix s) {
-  const std::size_t d = s.size();
+/// Positive definiteness of a symmetric integer matrix (row-major d x d, only j >= i read) by
+/// Bareiss's fraction-free elimination without pivoting: after step k the pivot a_kk is the k-th
+/// leading principal minor, every division is exact, and the entries stay integers of the size of
+/// the minors (Hadamard: about d times the entries' bits) instead of the rationals an LDL'
+/// accumulates. Positive definite iff every leading minor is positive (Sylvester's criterion).
+bool bareiss_positive(std::vector<mpz_class> a, std::size_t d) {
+  mpz_class previous = 1, t;
   for (std::size_t k = 0; k < d; ++k) {
-    if (sgn(s[k][k]) <= 0) return false;
-    for (std::size_t i = k + 1; i < d; ++i) {
-      if (sgn(s[i][k]) == 0) continue;
-      const mpq_class f = s[i][k] / s[k][k];
-      for (std::size_t j = k + 1; j < d; ++j) s[i][j] -= f * s[k][j];
-    }
+    const mpz_class& pivot = a[k * d + k];
+    if (sgn(pivot) <= 0) return false;
+    for (std::size_t i = k + 1; i < d; ++i)
+      for (std::size_t j = i; j < d; ++j) {
+        mpz_class& x = a[i * d + j];
+        x *= pivot;
+        t = a[k * d + i] * a[k * d + j];
+        x -= t;
+        mpz_divexact(x.get_mpz_t(), x.get_mpz_t(), previous.get_mpz_t());
+      }
+    previous = pivot;
   }
   return true;
 }
 
-/// S - shift I ≻ 0, exactly.
+/// S - shift I ≻ 0, exactly: the rationals scaled by the least common multiple of their
+/// denominators to integers.
 bool shifted_positive(const RationalMatrix& s, const mpq_class& shift) {
-  RationalMatrix t = s;
-  for (std::size_t k = 0; k < t.size(); ++k) t[k][k] -= shift;
-  return ldl_pivots_positive(std::move(t));
+  const std::size_t d = s.size();
+  mpz_class scale = shift.get_den();
+  for (std::size_t i = 0; i < d; ++i)
+    for (std::size_t j = i; j < d; ++j) mpz_lcm(scale.get_mpz_t(), scale.get_mpz_t(), s[i][j].get_den_mpz_t());
+  std::vector<mpz_class> a(d * d);
+  for (std::size_t i = 0; i < d; ++i)
+    for (std::size_t j = i; j < d; ++j) {
+      mpq_class x = s[i][j];
+      if (i == j) x -= shift;
+      a[i * d + j] = x.get_num() * (scale / x.get_den());
+    }
+  return bareiss_positive(std::move(a), d);
+}
+
+/// Bits kept below the largest entry by grid_positive.
+constexpr int grid_bits = 60;
+
+/// A sufficient test of S - shift I ≻ 0, much cheaper than the exact one for matrices whose
+/// entries span many binary orders (the exact integers would carry all of them): S is rounded
+/// down to the grid h Z, h = 2^(e - grid_bits) with 2^e >= max |S_ab|, so S = h Z + D with
+/// 0 <= D_ab < h and ||D||_2 <= ||D||_F < d h; then h Z - (shift + d h) I ≻ 0 implies the claim,
+/// and it is decided exactly on the integers Z - ceil(shift / h + d) I.
+bool grid_positive(const RationalMatrix& s, const mpq_class& shift) {
+  const std::size_t d = s.size();
+  double largest = 0;
+  for (std::size_t i = 0; i < d; ++i)
+    for (std::size_t j = i; j < d; ++j) largest = std::max(largest, std::fabs(s[i][j].get_d()));
+  if (largest == 0) return shifted_positive(s, shift);
+  int e = 0;
+  std::frexp(largest * 2, &e);  // 2^e > 2 max |S_ab| >= the exact maximum despite get_d's rounding
+  const int grid_exponent = e - grid_bits;
+  // x / h for a rational x and h = 2^grid_exponent.
+  const auto over_h = [&](const mpq_class& x) {
+    mpq_class y;
+    if (grid_exponent >= 0) mpq_div_2exp(y.get_mpq_t(), x.get_mpq_t(), static_cast<mp_bitcnt_t>(grid_exponent));
+    else mpq_mul_2exp(y.get_mpq_t(), x.get_mpq_t(), static_cast<mp_bitcnt_t>(-grid_exponent));
+    return y;
+  };
+  mpq_class c = over_h(shift) + static_cast<unsigned long>(d);
+  mpz_class integer_shift;
+  mpz_cdiv_q(integer_shift.get_mpz_t(), c.get_num_mpz_t(), c.get_den_mpz_t());
+  std::vector<mpz_class> a(d * d);
+  for (std::size_t i = 0; i < d; ++i)
+    for (std::size_t j = i; j < d; ++j) {
+      const mpq_class y = over_h(s[i][j]);
+      mpz_fdiv_q(a[i * d + j].get_mpz_t(), y.get_num_mpz_t(), y.get_den_mpz_t());
+      if (i == j) a[i * d + j] -= integer_shift;
+    }
+  return bareiss_positive(std::move(a), d);
 }
 
 RationalMatrix symmetric_part(const Eigen::MatrixXd& m) {
@@ -66,24 +121,28 @@ double sqrt_upper(const mpq_class& x) {
   return q;
 }
 
-/// The largest r >= 0 found with S - (base + r) I ≻ 0 proven, starting from 0.9 of the floating
-/// estimate gap of lambda_min(S) - base, halving until proven, then bisecting a few steps towards
-/// the last unproven value. Empty when not even r = 0 is proven.
+/// The largest r >= 0 found with S - (base + r) I ≻ 0 proven (grid_positive), trying 0.9 of the
+/// floating estimate gap of lambda_min(S) - base first (one elimination when it holds, which
+/// implies the claim at every smaller r), then halving, then r = 0; two bisection steps refine a
+/// success after halvings. Empty when not even r = 0 is proven.
 std::optional<double> certified_margin(const RationalMatrix& s, const mpq_class& base, double gap) {
-  if (!shifted_positive(s, base)) return std::nullopt;
-  double lo = 0, hi = gap > 0 ? gap : 0;
+  double lo = -1, hi = gap > 0 ? gap : 0;
   double r = 0.9 * gap;
-  for (int k = 0; k < 60 && r > 0; ++k, r /= 2) {
-    if (shifted_positive(s, base + exact(r))) {
+  for (int k = 0; k < 30 && r > 0; ++k, r /= 2) {
+    if (grid_positive(s, base + exact(r))) {
       lo = r;
       break;
     }
     hi = r;
   }
-  if (lo > 0) {
-    for (int k = 0; k < 6 && hi > lo; ++k) {
+  if (lo < 0) {
+    if (!grid_positive(s, base)) return std::nullopt;
+    lo = 0;
+  }
+  if (hi > lo && lo < 0.9 * gap) {
+    for (int k = 0; k < 2; ++k) {
       const double mid = lo + (hi - lo) / 2;
-      if (shifted_positive(s, base + exact(mid))) lo = mid;
+      if (grid_positive(s, base + exact(mid))) lo = mid;
       else hi = mid;
     }
   }

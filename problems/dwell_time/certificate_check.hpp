@@ -9,10 +9,12 @@
 // has coefficients bounded by delta in sum (slack_defect_bound), and since
 // ||x^{[N]}||^2 = ||x||^{2N} it moves v by at most delta ||x||^{2N}. So the claim holds when
 //   S = -Mc - (rho + delta + r) I ≻ 0      with rho >= ||R||_F, some r >= 0,
-// and S ≻ 0 is decided exactly: S's entries are rationals (GMP), and an LDL' factorisation in
-// rational arithmetic has all pivots positive iff S ≻ 0. The certified margin of the inequality
-// is the largest r found (a few halvings and bisection steps, each decided exactly). Positivity
-// P ≻ 0 is decided the same way on the symmetric part of P itself (exact doubles), minus r I.
+// and S ≻ 0 is decided exactly: S's entries are rationals (GMP); rounded down to a grid 2^-60
+// below its largest entry, with the rounding charged to the shift, they become integers whose
+// positive definiteness Bareiss's fraction-free elimination decides (all leading minors
+// positive). The certified margin of the inequality is the largest r found (0.9 of the floating
+// estimate first, then halvings, each decided exactly). Positivity P ≻ 0 is decided the same way
+// on the symmetric part of P itself (exact doubles), minus r I.
 #include <optional>
 #include <string>
 #include <vector>
@@ -46,7 +48,8 @@ struct CertificateVerdict {
 /// repeated, out of range or from a mode to itself.
 CertificateVerdict verify_certificate(const LyapunovCertificate& c);
 
-/// S ≻ 0, decided exactly: the symmetric part of s minus shift times I, in rationals, by LDL'.
+/// S ≻ 0, decided exactly: the symmetric part of s minus shift times I, scaled to integers
+/// without rounding, by Bareiss's elimination.
 /// (Exposed for tests.)
 bool positive_definite_exactly(const Eigen::MatrixXd& s, double shift);
 

@@ -17,6 +17,7 @@
 #include "mast/problems/dwell_time/interval_enclosure.hpp"
 #include "mast/problems/dwell_time/morse_bound.hpp"
 #include "mast/problems/dwell_time/power_vector.hpp"
+#include "mast/problems/dwell_time/random_family.hpp"
 #include "tests/support/error_of.hpp"
 
 namespace mp = mast::problems;
@@ -92,6 +93,17 @@ TEST(CertificateCheck, ExpEnclosureHoldsEigensExpAndIsNarrow) {
       EXPECT_FALSE(box.contains(e + Eigen::MatrixXd::Constant(n, n, 1e-9 * scale)));
     }
   }
+}
+
+TEST(CertificateCheck, ExpEnclosureOfALargeModeStaysNarrow) {
+  // The squarings widen the enclosure by about twice the absolute row sums of each factor: at 40
+  // states scaling to ||B|| <= 1/2 gave a width of 6.9e-9 on this mode, scaling to ||B|| <= 4
+  // (three squarings fewer, a longer Taylor polynomial) gives 1.1e-9.
+  std::mt19937_64 rng(1);
+  const Eigen::MatrixXd a = mp::random_oscillatory_modes(rng, 40, 2)[0];
+  const auto box = mp::exp_enclosure(a, 4.0);
+  EXPECT_TRUE(box.contains((a * 4.0).exp()));
+  EXPECT_LT(box.max_width(), 2e-9);
 }
 
 TEST(CertificateCheck, ExpEnclosureHoldsClosedForms) {

@@ -9,8 +9,10 @@
 #include <string>
 
 #include "mast/dynamics/graphs/random_graphs.hpp"
+#include "mast/problems/dwell_time/certificate_check.hpp"
 #include "mast/problems/dwell_time/consensus_family.hpp"
 #include "mast/problems/dwell_time/dwell_time_certificate.hpp"
+#include "mast/problems/dwell_time/lyapunov_certificate.hpp"
 #include "mast/problems/dwell_time/random_family.hpp"
 #include "tests/support/property_cases.hpp"
 #include "tests/support/switching_signal.hpp"
@@ -139,6 +141,14 @@ TEST(DwellTimeCertificate, LargeUnstructuredFamilyGetsThePenaltyLmiAboveTheSdpSi
   const auto interior = mp::geromel_colaneri_bound(family.modes);
   EXPECT_GE(cert.lmi->dwell_time, interior.dwell_time * (1 - 1e-6));
   EXPECT_LE(cert.lmi->dwell_time, interior.dwell_time * 1.01);
+  // The penalty's margin scales with P, so the rigorous checker proves what it claims.
+  const auto certificates = mp::lyapunov_certificates(family, cert);
+  ASSERT_EQ(certificates.size(), 1u);
+  for (const auto& c : certificates) {
+    const auto verdict = mp::verify_certificate(c);
+    EXPECT_TRUE(verdict.verified) << (verdict.first_failure ? verdict.first_failure->name : "");
+    EXPECT_GT(verdict.smallest_margin, 0);
+  }
   ASSERT_FALSE(cert.skipped.empty());
   EXPECT_NE(cert.skipped.back().find("common_lyapunov: not run"), std::string::npos) << cert.skipped.back();
   o.penalty_max_dimension = 13;  // below the family: skipped, with the reason
