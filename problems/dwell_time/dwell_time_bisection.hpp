@@ -24,6 +24,22 @@ struct DwellTimeBisection {
   double time_limit_s = 0;           // 0: none; the doublings end with an error, the bisection with cut_short
 };
 
+/// The bisection settings of a bound's options struct: its upper_bound (default_upper where it
+/// is 0), max_doublings, relative_tolerance, time_limit_s, and lower_bound and max_bisections
+/// where the struct has them.
+template <class Options>
+DwellTimeBisection bisection_settings(const Options& o, std::string what, double default_upper) {
+  DwellTimeBisection b;
+  b.what = std::move(what);
+  b.upper_bound = o.upper_bound > 0 ? o.upper_bound : default_upper;
+  if constexpr (requires { o.lower_bound; }) b.lower_bound = o.lower_bound;
+  b.max_doublings = o.max_doublings;
+  b.relative_tolerance = o.relative_tolerance;
+  if constexpr (requires { o.max_bisections; }) b.max_bisections = o.max_bisections;
+  b.time_limit_s = o.time_limit_s;
+  return b;
+}
+
 template <class Test>
 struct DwellTimeBisectionResult {
   double certified = 0;          // s, hi

@@ -8,6 +8,18 @@
 #include "mast/problems/dwell_time/power_vector.hpp"
 
 namespace mast::problems {
+namespace {
+
+/// A bound's options with the certificate's time limit and progress callback where it sets none.
+template <class Options>
+Options inheriting(Options b, const DwellTimeCertificateOptions& o) {
+  if (b.time_limit_s <= 0) b.time_limit_s = o.time_limit_s;
+  if constexpr (requires { b.on_step; })
+    if (!b.on_step) b.on_step = o.on_step;
+  return b;
+}
+
+}  // namespace
 
 DwellTimeCertificate certify_dwell_time(const ModeFamily& family, const DwellTimeCertificateOptions& o) {
   ModeFamily checked = mode_family(family.modes, family.names);  // validates sizes, Hurwitz; names
@@ -58,10 +70,8 @@ DwellTimeCertificate certify_dwell_time(const ModeFamily& family, const DwellTim
                         std::to_string(t) + " s is certified but not bisected to its tolerance");
   };
   if (o.lmi && penalty_lmi) {
-    PenaltyLmiOptions g = o.penalty;
+    PenaltyLmiOptions g = inheriting(o.penalty, o);
     if (g.upper_bound <= 0) g.upper_bound = c.dwell_time;
-    if (g.time_limit_s <= 0) g.time_limit_s = o.time_limit_s;
-    if (!g.on_step) g.on_step = o.on_step;
     stage("lmi");
     try {
       auto b = geromel_colaneri_penalty_bound(modes, g, names);
@@ -75,9 +85,7 @@ DwellTimeCertificate certify_dwell_time(const ModeFamily& family, const DwellTim
     }
     c.skipped.push_back("common_lyapunov: not run above lmi_max_dimension without second-order structure");
   } else if (o.lmi && (full_lmi || basis_lmi)) {
-    GeromelColaneriOptions g = o.geromel_colaneri;
-    if (g.time_limit_s <= 0) g.time_limit_s = o.time_limit_s;
-    if (!g.on_step) g.on_step = o.on_step;
+    GeromelColaneriOptions g = inheriting(o.geromel_colaneri, o);
     c.lmi_basis = "full";
     if (basis_lmi) {
       g.basis = second_order_bases(checked, o.lmi_basis_degree);
@@ -134,7 +142,7 @@ DwellTimeCertificate certify_dwell_time(const ModeFamily& family, const DwellTim
       c.skipped.push_back("lower_bound: reduced search (cycles of 2, 150 evaluations per cycle, 6 probes) above "
                           "lmi_max_dimension");
     }
-    if (s.time_limit_s <= 0) s.time_limit_s = o.time_limit_s;
+    s = inheriting(std::move(s), o);
     stage("lower bound");
     c.lower_bound = switching_lower_bound(modes, s, names);
     if (c.lower_bound->cut_short)
@@ -160,9 +168,7 @@ DwellTimeCertificate certify_dwell_time(const ModeFamily& family, const DwellTim
                             std::to_string(o.polynomial_max_monomials));
         continue;
       }
-      PolynomialLyapunovOptions p = o.polynomial;
-      if (p.time_limit_s <= 0) p.time_limit_s = o.time_limit_s;
-      if (!p.on_step) p.on_step = o.on_step;
+      PolynomialLyapunovOptions p = inheriting(o.polynomial, o);
       p.upper_bound = c.dwell_time;
       p.lower_bound = c.lower_bound && c.lower_bound->found ? c.lower_bound->dwell_time : 0;
       if (p.coordinates.size() == 0 && c.lmi->certificate.certified) p.coordinates = lmi_coordinates;

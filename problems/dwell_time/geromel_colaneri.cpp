@@ -244,13 +244,7 @@ GeromelColaneriBound geromel_colaneri_bound(const std::vector<Eigen::MatrixXd>& 
   // dwell time though not necessarily one these LMIs certify), else the slowest mode's time
   // constant; either is doubled until certified. (Computing the Morse bound here would cost
   // seconds; one LMI solve costs about a millisecond for small modes.)
-  DwellTimeBisection b;
-  b.what = "Geromel-Colaneri";
-  b.upper_bound = o.upper_bound > 0 ? o.upper_bound : slowest_time_constant(modes);
-  b.max_doublings = o.max_doublings;
-  b.relative_tolerance = o.relative_tolerance;
-  b.max_bisections = o.max_bisections;
-  b.time_limit_s = o.time_limit_s;
+  const auto b = bisection_settings(o, "Geromel-Colaneri", slowest_time_constant(modes));
   auto r = bisect_dwell_time<GeromelColaneriTest>(b, test, [](const GeromelColaneriTest& t) {
     std::ostringstream m;
     m << t.message << ", margin " << t.margin;

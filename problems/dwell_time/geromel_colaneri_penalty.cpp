@@ -175,13 +175,7 @@ PenaltyLmiBound geromel_colaneri_penalty_bound(const std::vector<Eigen::MatrixXd
     }
     return r;
   };
-  DwellTimeBisection bisection;
-  bisection.what = "Geromel-Colaneri (penalty)";
-  bisection.upper_bound = o.upper_bound > 0 ? o.upper_bound : slowest_time_constant(modes);
-  bisection.lower_bound = o.lower_bound;
-  bisection.max_doublings = o.max_doublings;
-  bisection.relative_tolerance = o.relative_tolerance;
-  bisection.time_limit_s = o.time_limit_s;
+  const auto bisection = bisection_settings(o, "Geromel-Colaneri (penalty)", slowest_time_constant(modes));
   auto r = bisect_dwell_time<PenaltyLmiTest>(bisection, test, [](const PenaltyLmiTest& t) {
     std::ostringstream m;
     m << "penalty " << t.penalty << ", " << t.message;

@@ -39,15 +39,14 @@ double extreme_eig(const Eigen::MatrixXd& m, bool largest) {
 struct Lifted {
   PowerVector power;
   std::vector<Eigen::MatrixXd> original;  // A_i in x
-  Eigen::MatrixXd coordinates;            // U (empty: none)
-  Eigen::MatrixXd lifted_coordinates;     // U#
+  Eigen::MatrixXd lifted_coordinates;     // U# (empty: x itself)
   std::vector<Eigen::MatrixXd> extended;  // A_i# of U A_i U^{-1}
   std::vector<Eigen::MatrixXd> slacks;    // slack_basis(power)
 };
 
 Lifted lifted(const std::vector<Eigen::MatrixXd>& modes, int half_degree, const Eigen::MatrixXd& coordinates) {
   const int n = static_cast<int>(modes[0].rows());
-  Lifted l{PowerVector(n, half_degree), modes, coordinates, {}, {}, {}};
+  Lifted l{PowerVector(n, half_degree), modes, {}, {}, {}};
   Eigen::MatrixXd inverse;
   if (coordinates.size()) {
     if (coordinates.rows() != n || coordinates.cols() != n)
@@ -127,7 +126,7 @@ PolynomialLyapunovTest test_lifted(const std::vector<Eigen::MatrixXd>& modes, co
   if (!r.success()) return out;
   out.margin = lmi.value(t, r.y);
   // Back to x: v(x) = (U x)^{[N]}' P (U x)^{[N]} = x^{[N]}' U#' P U# x^{[N]}.
-  const Eigen::MatrixXd back = l.coordinates.size() ? l.lifted_coordinates : Eigen::MatrixXd::Identity(d, d);
+  const Eigen::MatrixXd back = l.lifted_coordinates.size() ? l.lifted_coordinates : Eigen::MatrixXd::Identity(d, d);
   const auto to_x = [&](const Eigen::MatrixXd& m) { return Eigen::MatrixXd(back.transpose() * m * back); };
   for (const auto& pi : p) out.p.push_back(to_x(lmi.value(pi, r.y)));
   for (const auto& y : flow) out.flow_slack.push_back(to_x(slack_value(lmi, y, l.slacks, r.y, d)));
@@ -221,14 +220,8 @@ PolynomialLyapunovBound polynomial_lyapunov_bound(const std::vector<Eigen::Matri
     }
     return r;
   };
-  DwellTimeBisection b;
-  b.what = "polynomial Lyapunov bound of degree " + std::to_string(2 * half_degree);
-  b.upper_bound = o.upper_bound > 0 ? o.upper_bound : slowest_time_constant(modes);
-  b.lower_bound = o.lower_bound;
-  b.max_doublings = o.max_doublings;
-  b.relative_tolerance = o.relative_tolerance;
-  b.max_bisections = o.max_bisections;
-  b.time_limit_s = o.time_limit_s;
+  const auto b = bisection_settings(o, "polynomial Lyapunov bound of degree " + std::to_string(2 * half_degree),
+                                    slowest_time_constant(modes));
   auto r = bisect_dwell_time<PolynomialLyapunovTest>(b, test, [](const PolynomialLyapunovTest& t) {
     std::ostringstream m;
     m << t.message << ", margin " << t.margin;
