@@ -27,7 +27,7 @@ nlohmann::json inequality_json(const problems::InequalityCheck& q) {
 CLI::App* add_check_certificate_command(CLI::App& app, CheckCertificateArgs& args) {
   auto* cmd = app.add_subcommand("check-certificate",
                                  "Verify the Lyapunov certificates of a file from `mast certify --certificate`, "
-                                 "rigorously (interval enclosures, exact rational positivity tests), without an SDP solver");
+                                 "rigorously (interval enclosures, exact integer positivity tests), without an SDP solver");
   cmd->add_option("file", args.file, "Certificate file (JSON)")->required();
   cmd->add_flag("--json", args.json, "Print one JSON object");
   return cmd;
