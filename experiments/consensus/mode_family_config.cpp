@@ -119,6 +119,7 @@ problems::DwellTimeCertificateOptions read_certificate_options(const ConfigTable
     }
   }
   c.time_limit_s = o.number_or("time_limit", 0, Range::non_negative());
+  c.penalty.margin = o.number_or("penalty_margin", c.penalty.margin, Range::between(1e-12, 1e-2));
   c.polynomial_max_monomials = static_cast<int>(
       o.integer_or("polynomial_max_monomials", c.polynomial_max_monomials, Range::between(1, 200)));
   c.switching.max_length =

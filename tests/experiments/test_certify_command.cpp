@@ -65,6 +65,7 @@ TEST(CertifyCommand, MalformedMatricesAndFamiliesAreRejectedWithTheKey) {
        "edges[0][1]' = 3 is not a valid agent id"},
       {"[family]\nkind = \"swarm\"\ndamping = 1.0\nagents = 3\n", "kind"},
       {"[[modes]]\nA = [[-1.0]]\n[certificate]\nlmi_max_dimensions = 3\n", "unknown key"},
+      {"[[modes]]\nA = [[-1.0]]\n[certificate]\npenalty_margin = 0.5\n", "'certificate.penalty_margin' = 0.5"},
   };
   for (const auto& [text, expected] : cases) {
     const auto file = write("malformed.toml", text);
