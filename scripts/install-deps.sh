@@ -8,7 +8,8 @@ packages=(
   libnlopt-cxx-dev         # NLopt: SLSQP/MMA, COBYLA/BOBYQA, global methods
   libceres-dev             # Ceres Solver 2.1: Levenberg-Marquardt and dogleg least squares for identification
   libsdp-dev               # CSDP: interior-point SDP solver for the dwell-time and Lyapunov LMIs
-  libgmp-dev               # GMP rationals: the certificate checker's exact LDL^T positivity test
+  libgmp-dev               # GMP integers: the certificate checker's exact positivity test (Bareiss)
+  libmpfi-dev              # MPFI intervals on MPFR: the checker's multiple-precision matrix exponentials
   libboost-dev             # Boost.Interval (header-only): the checker's outward-rounded enclosures
   libeigen3-dev            # dense/sparse linear algebra and AutoDiffScalar
   libcgal-dev              # exact 2-D geometry for visibility cones

@@ -124,12 +124,7 @@ PenaltyLmiTest geromel_colaneri_penalty_test(const std::vector<Eigen::MatrixXd>&
     Eigen::Map<Eigen::MatrixXd>(x0.data() + static_cast<Eigen::Index>(i) * n * n, n, n) = initial[i];
   solvers::Problem problem;
   problem.add_variables(solvers::variables("p", x0));
-  // eps scales with P: the conditions are homogeneous in P, and a margin far below rounding
-  // relative to ||P|| could not be proven by an independent check (certificate_check.hpp).
-  double largest = 0;
-  for (const auto& p : initial)
-    largest = std::max(largest, Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd>(p, Eigen::EigenvaluesOnly).eigenvalues().maxCoeff());
-  problem.add_cost(std::make_shared<Penalty>(modes, jumps, o.margin * std::max(1.0, largest)));
+  problem.add_cost(std::make_shared<Penalty>(modes, jumps, o.margin));
   solvers::SolverOptions so;
   so.max_evaluations = o.max_evaluations;
   so.stop_value = 0;  // f = 0 exactly: every block has the margin

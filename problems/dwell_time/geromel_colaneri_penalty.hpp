@@ -2,8 +2,7 @@
 // The Geromel-Colaneri LMI (geromel_colaneri.hpp) for large generic families, where CSDP's Schur
 // complement over m n(n+1)/2 unknowns is out of reach (a pair at n = 40 ran for more than ten
 // minutes per bisection step). At one T the conditions
-//   P_i - I ⪰ 0,   -(A_i'P_i + P_i A_i) - eps I ⪰ 0,   P_i - E_i'P_j E_i - eps I ⪰ 0 (i ≠ j),
-// eps relative to the size of the starting P_i,
+//   P_i - I ⪰ 0,   -(A_i'P_i + P_i A_i) - eps I ⪰ 0,   P_i - E_i'P_j E_i - eps I ⪰ 0 (i ≠ j)
 // are met iff the convex, continuously differentiable penalty
 //   f(P) = sum over the blocks C of ||[C(P)]_-||_F^2      ([C]_- the negative part of C)
 // is zero; L-BFGS (NLopt) minimises f from the Lyapunov-equation matrices (or, within the
@@ -24,7 +23,7 @@
 namespace mast::problems {
 
 struct PenaltyLmiOptions {
-  double margin = 1e-6;              // eps over the largest eigenvalue of the starting P_i (P_i ⪰ I)
+  double margin = 1e-6;              // eps, with the normalisation P_i ⪰ I
   int max_evaluations = 2000;        // of f per T
   double relative_tolerance = 1e-3;  // of the bisection
   double upper_bound = 0;            // s, first bracket end (0: the slowest mode's time constant)

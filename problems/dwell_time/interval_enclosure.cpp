@@ -1,5 +1,7 @@
 #include "mast/problems/dwell_time/interval_enclosure.hpp"
 
+#include "mast/problems/dwell_time/multiprecision_exp.hpp"
+
 #include <Eigen/Core>
 #include <boost/numeric/interval.hpp>
 #include <cmath>
@@ -104,12 +106,6 @@ IMatrix to_interval(const Eigen::MatrixXd& m) {
 
 IMatrix zeros(Eigen::Index r, Eigen::Index c) { return IMatrix::Constant(r, c, Interval(0.0)); }
 
-IMatrix identity(Eigen::Index n) {
-  IMatrix out = zeros(n, n);
-  for (Eigen::Index i = 0; i < n; ++i) out(i, i) = Interval(1.0);
-  return out;
-}
-
 IMatrix product(const IMatrix& x, const IMatrix& y) {
   IMatrix out = zeros(x.rows(), y.cols());
   for (Eigen::Index i = 0; i < x.rows(); ++i)
@@ -142,17 +138,6 @@ IMatrix difference(const IMatrix& x, const IMatrix& y) {
   return out;
 }
 
-/// Upper bound on the infinity norm (largest absolute row sum).
-double norm_inf_upper(const IMatrix& x) {
-  double best = 0;
-  for (Eigen::Index i = 0; i < x.rows(); ++i) {
-    Interval row(0.0);
-    for (Eigen::Index j = 0; j < x.cols(); ++j) row += Interval(boost::numeric::norm(x(i, j)));
-    best = std::max(best, row.upper());
-  }
-  return best;
-}
-
 MatrixEnclosure bounds(const IMatrix& x) {
   MatrixEnclosure out{Eigen::MatrixXd(x.rows(), x.cols()), Eigen::MatrixXd(x.rows(), x.cols())};
   for (Eigen::Index i = 0; i < x.rows(); ++i)
@@ -176,59 +161,14 @@ std::vector<Interval> interval_weights(const PowerVector& v) {
   return w;
 }
 
-// Scaling to ||B|| <= 4 with a Taylor polynomial of degree 38 (remainder under 2e-23 in norm,
-// under 1e-21 relative to ||exp(B)|| >= e^-4) instead of the usual ||B|| <= 1/2: each squaring multiplies the
-// radius by about twice the absolute row sums of the square's factor, and three fewer squarings
-// made the enclosure of a 40-state mode's exponential six times narrower; Horner's rule at
-// ||B|| = 4 widens it far less.
-constexpr double scaled_norm = 4.0;
-constexpr int taylor_degree = 38;
-
-/// exp(X) for every X of the interval matrix x (entries of A t): scaling and squaring.
-IMatrix interval_exp_of(const IMatrix& x) {
-  const Eigen::Index n = x.rows();
-  // Smallest s with ||X / 2^s||_inf <= scaled_norm (the outward rounding covers an underflow of the
-  // otherwise exact division by a power of two).
-  int s = 0;
-  IMatrix b = x;
-  while (norm_inf_upper(b) > scaled_norm) {
-    ++s;
-    if (s > 1000) throw std::invalid_argument("exp enclosure: ||A t|| is too large to scale");
-    for (Eigen::Index i = 0; i < n; ++i)
-      for (Eigen::Index j = 0; j < n; ++j) b(i, j) = x(i, j) / Interval(std::ldexp(1.0, s));
-  }
-  const double nb = norm_inf_upper(b);
-  // Horner: P = I + B P / k for k = K..1 gives sum_{k<=K} B^k / k!.
-  const IMatrix id = identity(n);
-  IMatrix p = id;
-  for (int k = taylor_degree; k >= 1; --k) {
-    IMatrix bp = product(b, p);
-    for (Eigen::Index i = 0; i < n; ++i)
-      for (Eigen::Index j = 0; j < n; ++j) bp(i, j) /= Interval(static_cast<double>(k));
-    p = sum(id, bp);
-  }
-  // ||sum_{k>K} B^k/k!||_inf <= ||B||^{K+1}/(K+1)! sum_{m>=0} (||B||/(K+2))^m, and every entry is
-  // bounded by the infinity norm.
-  Interval r(1.0);
-  for (int k = 1; k <= taylor_degree + 1; ++k) r = r * Interval(nb) / Interval(static_cast<double>(k));
-  r = r / (Interval(1.0) - Interval(nb) / Interval(static_cast<double>(taylor_degree + 2)));
-  const Interval remainder(-r.upper(), r.upper());
-  for (Eigen::Index i = 0; i < n; ++i)
-    for (Eigen::Index j = 0; j < n; ++j) p(i, j) += remainder;
-  for (int k = 0; k < s; ++k) p = product(p, p);
-  return p;
-}
-
+/// exp(A t) entrywise, from the multiple-precision enclosure (multiprecision_exp.hpp): double
+/// interval squarings widen too fast for large non-normal modes.
 IMatrix interval_exp(const Eigen::MatrixXd& a, double t) {
-  if (a.rows() != a.cols())
-    throw std::invalid_argument("exp enclosure: matrix is " + std::to_string(a.rows()) + "x" +
-                                std::to_string(a.cols()) + ", must be square");
-  if (!std::isfinite(t) || !a.allFinite())
-    throw std::invalid_argument("exp enclosure: time " + std::to_string(t) + " and matrix entries must be finite");
-  IMatrix at = to_interval(a);
+  const MatrixEnclosure e = multiprecision_exp_enclosure(a, t);
+  IMatrix out(a.rows(), a.cols());
   for (Eigen::Index i = 0; i < a.rows(); ++i)
-    for (Eigen::Index j = 0; j < a.cols(); ++j) at(i, j) *= Interval(t);
-  return interval_exp_of(at);
+    for (Eigen::Index j = 0; j < a.cols(); ++j) out(i, j) = Interval(e.lower(i, j), e.upper(i, j));
+  return out;
 }
 
 IMatrix interval_lifted_exp(const PowerVector& v, const Eigen::MatrixXd& a, double t) {
@@ -250,7 +190,7 @@ bool MatrixEnclosure::contains(const Eigen::MatrixXd& m) const {
 
 double MatrixEnclosure::max_width() const { return lower.size() == 0 ? 0.0 : (upper - lower).maxCoeff(); }
 
-MatrixEnclosure exp_enclosure(const Eigen::MatrixXd& a, double t) { return bounds(interval_exp(a, t)); }
+MatrixEnclosure exp_enclosure(const Eigen::MatrixXd& a, double t) { return multiprecision_exp_enclosure(a, t); }
 
 MatrixEnclosure lifted_exp_enclosure(const PowerVector& v, const Eigen::MatrixXd& a, double t) {
   return bounds(interval_lifted_exp(v, a, t));

@@ -21,9 +21,8 @@ struct MatrixEnclosure {
   double max_width() const;
 };
 
-/// exp(A t) by scaling and squaring: a Taylor polynomial of B = A t / 2^s with ||B||_inf <= 4,
-/// its remainder added entrywise as [-r, r], then s squarings. Throws std::invalid_argument for a
-/// non-square A or a t or entry that is not finite.
+/// exp(A t): multiprecision_exp_enclosure at 128 bits (multiprecision_exp.hpp). Throws
+/// std::invalid_argument for a non-square A or a t or entry that is not finite.
 MatrixEnclosure exp_enclosure(const Eigen::MatrixXd& a, double t);
 
 /// exp(A t)^{[N]}: the lift of exp_enclosure(a, t) with interval weights.

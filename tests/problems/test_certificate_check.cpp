@@ -96,14 +96,16 @@ TEST(CertificateCheck, ExpEnclosureHoldsEigensExpAndIsNarrow) {
 }
 
 TEST(CertificateCheck, ExpEnclosureOfALargeModeStaysNarrow) {
-  // The squarings widen the enclosure by about twice the absolute row sums of each factor: at 40
-  // states scaling to ||B|| <= 1/2 gave a width of 6.9e-9 on this mode, scaling to ||B|| <= 4
-  // (three squarings fewer, a longer Taylor polynomial) gives 1.1e-9.
+  // Double interval squarings widen by about twice the absolute row sums of each factor: on this
+  // 40-state mode they left the enclosure 6.9e-9 wide (1.1e-9 scaled to ||B|| <= 4). In 128-bit
+  // intervals it is a few units in the last place of the entries.
   std::mt19937_64 rng(1);
   const Eigen::MatrixXd a = mp::random_oscillatory_modes(rng, 40, 2)[0];
+  const Eigen::MatrixXd e = (a * 4.0).exp();
   const auto box = mp::exp_enclosure(a, 4.0);
-  EXPECT_TRUE(box.contains((a * 4.0).exp()));
-  EXPECT_LT(box.max_width(), 2e-9);
+  EXPECT_TRUE(holds_within(box, e, 1e-12));
+  EXPECT_LT(box.max_width(), 8 * std::numeric_limits<double>::epsilon() * e.cwiseAbs().maxCoeff());
+  EXPECT_FALSE(box.contains(e + Eigen::MatrixXd::Constant(40, 40, 1e-12)));
 }
 
 TEST(CertificateCheck, ExpEnclosureHoldsClosedForms) {
