@@ -3,6 +3,7 @@
 // at commas (with RFC 4180 quoting, so a text field may hold a comma) or at white space, strict
 // numbers, and the header that maps column names to indices. Messages name source and line.
 #include <cstddef>
+#include <istream>
 #include <string>
 #include <string_view>
 #include <vector>
@@ -22,6 +23,32 @@ void for_each_line(std::string_view text, Fn&& fn) {
     pos = end + 1;
     fn(line, ++line_no);
   }
+}
+
+/// for_each_line over a stream read in chunks of `chunk` bytes, so a file larger than memory
+/// can be read: the same lines, line numbers and '\r' removal as for_each_line of its text.
+template <class Fn>
+void for_each_stream_line(std::istream& in, Fn&& fn, std::size_t chunk = std::size_t{1} << 20) {
+  std::string buffer;
+  std::string block(chunk, '\0');
+  std::size_t done = 0;  // lines handed to fn so far
+  const auto lines = [&](std::string_view text) {
+    std::size_t last = 0;
+    for_each_line(text, [&](std::string_view line, std::size_t k) {
+      last = k;
+      fn(line, done + k);
+    });
+    done += last;
+  };
+  while (in) {
+    in.read(block.data(), static_cast<std::streamsize>(block.size()));
+    buffer.append(block.data(), static_cast<std::size_t>(in.gcount()));
+    const std::size_t end = buffer.rfind('\n');
+    if (end == std::string::npos) continue;
+    lines(std::string_view(buffer).substr(0, end + 1));
+    buffer.erase(0, end + 1);
+  }
+  if (!buffer.empty()) lines(buffer);
 }
 
 /// The text without leading and trailing spaces, tabs and '\r'.

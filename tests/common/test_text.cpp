@@ -5,6 +5,7 @@
 #include <cstdio>
 #include <limits>
 #include <random>
+#include <sstream>
 #include <stdexcept>
 #include <string>
 #include <vector>
@@ -80,6 +81,20 @@ TEST(CsvFields, LinesAreNumberedAndCarriageReturnsDropped) {
   mc::for_each_line("a\r\n\nb\nc", [&](std::string_view l, std::size_t n) { seen.emplace_back(std::string(l), n); });
   const std::vector<std::pair<std::string, std::size_t>> want = {{"a", 1}, {"", 2}, {"b", 3}, {"c", 4}};
   EXPECT_EQ(seen, want);
+}
+
+TEST(CsvFields, StreamLinesEqualTheTextsLinesForEveryChunkSize) {
+  using Seen = std::vector<std::pair<std::string, std::size_t>>;
+  for (const std::string text : {"a\r\n\nbb\nccc", "x,1\r\ny,2\r\n", "", "\n\n", "one line"}) {
+    Seen want;
+    mc::for_each_line(text, [&](std::string_view l, std::size_t n) { want.emplace_back(std::string(l), n); });
+    for (std::size_t chunk : {1, 2, 3, 7, 64}) {
+      std::istringstream in(text);
+      Seen seen;
+      mc::for_each_stream_line(in, [&](std::string_view l, std::size_t n) { seen.emplace_back(std::string(l), n); }, chunk);
+      EXPECT_EQ(seen, want) << "chunk " << chunk << " of '" << text << "'";
+    }
+  }
 }
 
 TEST(CsvFields, SplitsQuotedFieldsHoldingCommasAndQuotes) {
