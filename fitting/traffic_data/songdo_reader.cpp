@@ -13,6 +13,7 @@
 
 #include "mast/common/csv_fields.hpp"
 #include "mast/common/text.hpp"
+#include "mast/fitting/traffic_data/road_axis.hpp"
 
 namespace mast::fitting {
 namespace {
@@ -160,41 +161,21 @@ TrajectorySet parse_songdo(const std::string& text, const std::string& source,
                                 options.road_section + "' (sections: " + common::join(std::vector<std::string>(sections.begin(), sections.end())) + ")");
   }
 
-  // Principal axis of the section's points.
-  double cx = 0, cy = 0;
-  std::size_t count = 0;
+  // Principal axis of the section's points, oriented along the mean motion.
+  std::vector<double> px, py;
+  double mx = 0, my = 0;
   for (const auto& [id, v] : vehicles) {
-    for (const auto& r : v.rows) cx += r.px, cy += r.py, ++count;
-  }
-  cx /= static_cast<double>(count);
-  cy /= static_cast<double>(count);
-  double sxx = 0, sxy = 0, syy = 0, mx = 0, my = 0;
-  for (const auto& [id, v] : vehicles) {
-    for (const auto& r : v.rows) {
-      const double dx = r.px - cx, dy = r.py - cy;
-      sxx += dx * dx, sxy += dx * dy, syy += dy * dy;
-    }
+    for (const auto& r : v.rows) px.push_back(r.px), py.push_back(r.py);
     mx += v.rows.back().px - v.rows.front().px;
     my += v.rows.back().py - v.rows.front().py;
   }
-  const double angle = 0.5 * std::atan2(2 * sxy, sxx - syy);
-  double ex = std::cos(angle), ey = std::sin(angle);
-  if (ex * mx + ey * my < 0) ex = -ex, ey = -ey;
-  const double nx = -ey, ny = ex;  // left of the direction of travel
-
-  double y_min = std::numeric_limits<double>::infinity();
-  double left = -std::numeric_limits<double>::infinity();
-  double right = std::numeric_limits<double>::infinity();
+  const RoadAxis axis = principal_road_axis(px, py, mx, my);
+  FootprintExtent extent;
   for (const auto& [id, v] : vehicles) {
     const double half = (v.width > 0 ? v.width : 1.8) / 2;
-    for (const auto& r : v.rows) {
-      const double dx = r.px - cx, dy = r.py - cy;
-      const double along = dx * ex + dy * ey, across = dx * nx + dy * ny;
-      y_min = std::min(y_min, along);
-      left = std::max(left, across + half);
-      right = std::min(right, across - half);
-    }
+    for (const auto& r : v.rows) extent.add(axis, r.px, r.py, half);
   }
+  const double y_min = extent.along_min, left = extent.left, right = extent.right;
   const double left_edge = left + options.margin;
 
   TrajectorySet set;
@@ -208,17 +189,17 @@ TrajectorySet parse_songdo(const std::string& text, const std::string& source,
     out.width = v.width > 0 ? v.width : 1.8;
     out.vehicle_class = v.cls >= 0 ? v.cls : 0;
     for (const auto& r : v.rows) {
-      const double dx = r.px - cx, dy = r.py - cy;
       out.t.push_back(static_cast<double>(r.frame) / options.fps);
-      out.y.push_back(dx * ex + dy * ey - y_min);
-      out.x.push_back(left_edge - (dx * nx + dy * ny));
+      out.y.push_back(axis.along(r.px, r.py) - y_min);
+      out.x.push_back(left_edge - axis.across(r.px, r.py));
       out.line.push_back(r.line);
     }
     set.vehicles.push_back(std::move(out));
   }
   estimate_velocities(set);
   if (projection) {
-    *projection = SongdoProjection{cx, cy, ex, ey, nx, ny, y_min, left_edge};
+    *projection = SongdoProjection{axis.centre_x, axis.centre_y, axis.axis_x,   axis.axis_y,
+                                   axis.normal_x, axis.normal_y, y_min,         left_edge};
   }
   return set;
 }

@@ -2,11 +2,11 @@
 // Reader for the Songdo drone trajectories (geo-trax CSV; Fonod et al., Transp. Res. C 2025):
 // header Vehicle_ID,Timestamp,Frame_Number,Ortho_X,Ortho_Y,Local_X,Local_Y,Latitude,Longitude,
 // Vehicle_Length,Vehicle_Width,Vehicle_Class,Vehicle_Speed,Vehicle_Acceleration,Road_Section,
-// Lane_Number,Visibility; strings and empty fields occur, so it has its own field splitter.
+// Lane_Number,Visibility; strings and empty fields occur (the shared CSV tokenizer keeps them).
 //
 // Only the rows of one Road_Section are kept. Conventions (docs/trajectory_schema.md):
 //   - t = Frame_Number / fps (the Timestamp column is the same clock rounded to 1 ms);
-//   - road axis e = principal direction of the section's Local_X/Local_Y points (EPSG:5186 m),
+//   - road axis e = principal direction (principal_road_axis of road_axis.hpp) of the section's Local_X/Local_Y points (EPSG:5186 m),
 //     oriented along the mean motion (sum of the vehicles' last-minus-first displacements);
 //   - y = (p - c).e - min over the section's points, so y >= 0 from the most upstream point;
 //   - x = left_edge - (p - c).n with n the left normal of e (e turned +90 deg) and left_edge the
