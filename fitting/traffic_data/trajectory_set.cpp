@@ -237,6 +237,7 @@ TrajectorySet resample(const TrajectorySet& set, double dt, double t0) {
   out.source = set.source;
   out.road_width = set.road_width;
   out.class_names = set.class_names;
+  out.names = set.names;
   for (const auto& v : set.vehicles) {
     check_sizes(v, set.source);
     if (v.size() < 2) continue;

@@ -7,8 +7,8 @@
 //   optional columns: vx, vy (m/s), length, width (m, > 0), class (integer >= 0)
 //
 // Rows may come in any order; a vehicle's rows are gathered by id and must have strictly
-// increasing t in file order. Readers of other formats (Treiber's .FCdata, the Songdo drone
-// CSV) produce the same structure.
+// increasing t in file order. Readers of other formats (trajectory_formats.hpp: Treiber's
+// .FCdata, the Songdo drone CSV, NGSIM, highD, SUMO FCD) produce the same structure.
 #include <cstddef>
 #include <filesystem>
 #include <string>
@@ -38,6 +38,9 @@ struct TrajectorySet {
   double road_width = 0;                    // m; 0 when the data do not say (configs give it)
   std::vector<VehicleTrajectory> vehicles;  // ascending id
   std::vector<std::string> class_names;     // optional
+  // Optional: names[id] is the data's own name of vehicle `id` where the format names vehicles
+  // by text (SUMO FCD: ids 0, 1, ... in order of first appearance); empty otherwise.
+  std::vector<std::string> names;
 
   /// The vehicle with this id; throws std::out_of_range naming the id and the source.
   const VehicleTrajectory& vehicle(int id) const;
