@@ -6,17 +6,18 @@
 #include "mast/experiments/results/output_directory.hpp"
 #include "mast/experiments/results/provenance.hpp"
 #include "mast/experiments/traffic_fit/traffic_fit_kinds.hpp"
+#include "mast/fitting/traffic_data/trajectory_formats.hpp"
 #include "mast/solvers/least_squares/least_squares_solver.hpp"
 
 namespace mast::experiments {
 
 CLI::App* add_fit_traffic_command(CLI::App& fit, FitTrafficArgs& args) {
   auto* t = fit.add_subcommand("traffic", "Lane-less traffic parameters from trajectories "
-                                          "(--format csv: id,t,x,y; fcdata; songdo)");
+                                          "(--format csv: id,t,x,y; fcdata; songdo; ngsim; highd; fcd)");
   t->add_option("--data", args.data, "Trajectory file (replaces the config's [data] file)")->required();
   t->add_option("--config", args.config, "traffic_fit config (TOML): windows, parameters, solver")->required();
   t->add_option("--format", args.format, "How to read FILE (default: the config's [data] format)")
-      ->check(CLI::IsMember({"csv", "fcdata", "songdo"}));
+      ->check(CLI::IsMember(fitting::trajectory_format_names()));
   t->add_option("--solver", args.solver, "Least-squares back-end, replacing the config's [fit] solver: ceres, "
                                          "ceres-dogleg, ipopt or nlopt-...")
       ->check(CLI::IsMember(solvers::least_squares_solver_names()));

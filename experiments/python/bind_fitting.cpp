@@ -9,8 +9,7 @@
 #include <map>
 
 #include "mast/fitting/k_theta/fit_k_theta.hpp"
-#include "mast/fitting/traffic_data/fcdata_reader.hpp"
-#include "mast/fitting/traffic_data/songdo_reader.hpp"
+#include "mast/fitting/traffic_data/trajectory_formats.hpp"
 #include "mast/fitting/traffic_data/trajectory_set.hpp"
 #include "python_convert.hpp"
 
@@ -66,57 +65,58 @@ py::dict set_dict(const fitting::TrajectorySet& set) {
     d["length_m"] = v.length;
     d["width_m"] = v.width;
     d["vehicle_class"] = v.vehicle_class;
+    const auto i = static_cast<std::size_t>(v.id);
+    if (v.id >= 0 && i < set.names.size()) d["name"] = set.names[i];
     vehicles.append(d);
   }
   py::dict out;
   out["source"] = set.source;
   out["road_width_m"] = set.road_width;
   out["class_names"] = set.class_names;
+  out["names"] = set.names;
   out["vehicles"] = vehicles;
   return out;
 }
 
-py::dict read(const std::filesystem::path& path, const std::string& format, const py::dict& options) {
-  const auto number = [&](const char* key, double fallback) {
-    return options.contains(key) ? options[key].cast<double>() : fallback;
-  };
-  // Each format's own options: one meant for another format is an error, not silently ignored.
-  static const std::map<std::string, std::vector<std::string>> known = {
-      {"csv", {}},
-      {"fcdata", {"lane_width_m", "lanes", "follower_length_m", "leader_length_m"}},
-      {"songdo", {"road_section", "fps_hz", "road_width_m", "margin_m"}}};
-  const auto format_options = known.find(format);
-  if (format_options == known.end()) {
-    throw py::value_error("read_trajectories: format '" + format + "' must be 'csv', 'fcdata' or 'songdo'");
+py::dict read(const std::filesystem::path& path, const std::string& format_name, const py::dict& options) {
+  fitting::TrajectoryFormat format;
+  try {
+    format = fitting::trajectory_format_from_name(format_name);
+  } catch (const std::invalid_argument& e) {
+    throw py::value_error(std::string("read_trajectories: ") + e.what());
   }
-  for (const auto& [key, value] : options) {
-    (void)value;
-    const std::string k = py::str(key);
-    const auto& allowed = format_options->second;
-    if (std::find(allowed.begin(), allowed.end(), k) == allowed.end()) {
-      throw py::value_error("read_trajectories: unknown option '" + k + "' for the " + format + " format");
+  // Each format's own options (trajectory_formats.hpp): one meant for another format is an
+  // error, not silently ignored.
+  fitting::TrajectoryReaderOptions o;
+  const auto& keys = fitting::reader_option_keys(format);
+  for (const auto& [key_obj, value] : options) {
+    const std::string key = py::str(key_obj);
+    const auto k = std::find_if(keys.begin(), keys.end(), [&](const auto& x) { return x.name == key; });
+    if (k == keys.end()) {
+      throw py::value_error("read_trajectories: unknown option '" + key + "' for the " + format_name + " format");
+    }
+    fitting::ReaderOptionValue v;
+    try {
+      switch (k->kind) {
+        case fitting::OptionKind::number:
+        case fitting::OptionKind::integer: v = value.cast<double>(); break;
+        case fitting::OptionKind::text: v = value.cast<std::string>(); break;
+        case fitting::OptionKind::numbers:
+        case fitting::OptionKind::integers: v = value.cast<std::vector<double>>(); break;
+        case fitting::OptionKind::texts: v = value.cast<std::vector<std::string>>(); break;
+      }
+      fitting::set_reader_option(o, format, key, v);
+    } catch (const py::cast_error&) {
+      throw py::value_error("read_trajectories: option '" + key + "' = " + std::string(py::repr(value)) +
+                            " has the wrong type (" + k->meaning + ")");
+    } catch (const std::invalid_argument& e) {
+      throw py::value_error("read_trajectories: option '" + key + "' = " + std::string(py::repr(value)) + ": " + e.what());
     }
   }
   fitting::TrajectorySet set;
-  if (format == "csv") {
+  {
     py::gil_scoped_release release;
-    set = fitting::read_trajectories(path);
-  } else if (format == "fcdata") {
-    fitting::FcdataOptions o;
-    o.lane_width = number("lane_width_m", o.lane_width);
-    o.lanes = static_cast<int>(number("lanes", o.lanes));
-    o.follower_length = number("follower_length_m", o.follower_length);
-    o.leader_length = number("leader_length_m", o.leader_length);
-    py::gil_scoped_release release;
-    set = fitting::read_fcdata(path, o);
-  } else if (format == "songdo") {
-    fitting::SongdoOptions o;
-    if (options.contains("road_section")) o.road_section = options["road_section"].cast<std::string>();
-    o.fps = number("fps_hz", o.fps);
-    o.road_width = number("road_width_m", o.road_width);
-    o.margin = number("margin_m", o.margin);
-    py::gil_scoped_release release;
-    set = fitting::read_songdo(path, o);
+    set = fitting::read_trajectory_data(format, path, o);
   }
   return set_dict(set);
 }
@@ -133,10 +133,15 @@ estimates with standard errors, the correlation of all four parameters and the s
   m.def("read_trajectories", &read, py::arg("path"), py::kw_only(), py::arg("format") = "csv",
         py::arg("options") = py::dict(),
         R"(Reads a trajectory file into the traffic schema: a dict with source, road_width_m,
-class_names and vehicles, a list of dicts (id, t_s, x_m across the road, y_m along it, vx_mps,
-vy_mps, length_m, width_m, vehicle_class). format: 'csv' (mast's schema: id,t,x,y,...),
-'fcdata' (Treiber's follower files; options lane_width_m, lanes, follower_length_m,
-leader_length_m) or 'songdo' (drone CSV; options road_section, fps_hz, road_width_m, margin_m).
+class_names, names (vehicle names by id, SUMO FCD only) and vehicles, a list of dicts (id, t_s,
+x_m across the road, y_m along it, vx_mps, vy_mps, length_m, width_m, vehicle_class, and name
+where the format names vehicles). format: 'csv' (mast's schema: id,t,x,y,...), 'fcdata'
+(Treiber's follower files; options lane_width_m, lanes, follower_length_m, leader_length_m),
+'songdo' (drone CSV; options road_section, fps_hz, road_width_m, margin_m), 'ngsim' (NGSIM
+trajectories in feet; options location, frame_rate_hz, t_min_s, t_max_s, vehicle_classes),
+'highd' (XX_tracks.csv with its meta files beside it; option driving_direction '2', '1' or
+'both') or 'fcd' (SUMO FCD XML; options road_origin_m, road_direction, vehicle_length_m,
+vehicle_width_m, vehicle_type_lengths_m ['TYPE=LENGTH', ...], road_width_m, margin_m).
 Raises ValueError naming the file and line of malformed input.)");
 }
 

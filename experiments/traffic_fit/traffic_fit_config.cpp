@@ -1,13 +1,13 @@
 #include "mast/experiments/traffic_fit/traffic_fit_config.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <filesystem>
 #include <limits>
 
 #include "mast/experiments/config/config_error.hpp"
 #include "mast/experiments/results/provenance.hpp"
-#include "mast/fitting/traffic_data/fcdata_reader.hpp"
-#include "mast/fitting/traffic_data/songdo_reader.hpp"
+#include "mast/fitting/traffic_data/trajectory_formats.hpp"
 #include "mast/solvers/least_squares/least_squares_solver.hpp"
 #include "mast/common/text.hpp"
 
@@ -67,34 +67,64 @@ std::vector<problems::TrafficParameter> read_free_parameters(const ConfigTable& 
   return out;
 }
 
+// The reader options of [data] under the keys of trajectory_formats.hpp; a key of another
+// format is an error naming the formats it belongs to. road_width_m is read by the caller for
+// every format (the cases' road width) and passed on to the readers that take one.
+static void read_reader_options(const ConfigTable& data, fitting::TrajectoryFormat format, double road_width,
+                         fitting::TrajectoryReaderOptions& options) {
+  using fitting::OptionKind;
+  const auto& own = fitting::reader_option_keys(format);
+  for (const auto& name : fitting::trajectory_format_names()) {
+    for (const auto& key : fitting::reader_option_keys(fitting::trajectory_format_from_name(name))) {
+      if (key.name == "road_width_m" || !data.has(key.name)) continue;
+      if (std::none_of(own.begin(), own.end(), [&](const auto& k) { return k.name == key.name; })) {
+        std::vector<std::string> formats;
+        for (auto f : fitting::formats_with_option(key.name)) formats.push_back("\"" + fitting::to_string(f) + "\"");
+        data.fail(key.name, "is for format = " + common::join(formats, " or ") + " only");
+      }
+    }
+  }
+  for (const auto& key : own) {
+    const bool given = key.name == "road_width_m" ? road_width > 0 : data.has(key.name);
+    if (!given) continue;
+    fitting::ReaderOptionValue value;
+    if (key.name == "road_width_m") value = road_width;
+    else if (key.kind == OptionKind::number) value = data.number(key.name, Range::any());
+    else if (key.kind == OptionKind::integer) value = static_cast<double>(data.integer(key.name, Range::any()));
+    else if (key.kind == OptionKind::text) value = data.string(key.name);
+    else if (key.kind == OptionKind::texts) value = data.strings(key.name);
+    else value = data.numbers(key.name, Range::any());
+    try {
+      fitting::set_reader_option(options, format, key.name, value);
+    } catch (const std::invalid_argument& e) {
+      data.fail(key.name, e.what());
+    }
+  }
+}
+
 TrafficFitConfig read_traffic_fit_config(const ConfigTable& root, const std::string& data_override,
                                          const std::string& format_override) {
   TrafficFitConfig c;
   const ConfigTable data = root.table("data");
   std::string file = data.string("file");
-  c.format = data.choice("format", {"csv", "fcdata", "songdo"});
+  c.format = data.choice("format", fitting::trajectory_format_names());
   if (!format_override.empty()) {
-    if (format_override != "csv" && format_override != "fcdata" && format_override != "songdo")
-      throw InputError("--format " + format_override + ": expected csv, fcdata or songdo");
+    try {
+      fitting::trajectory_format_from_name(format_override);
+    } catch (const std::invalid_argument& e) {
+      throw InputError("--format " + format_override + ": " + e.what());
+    }
     c.format = format_override;
   }
+  const fitting::TrajectoryFormat format = fitting::trajectory_format_from_name(c.format);
   std::filesystem::path path = std::filesystem::path(root.source_name()).parent_path() / file;
   if (!data_override.empty()) path = data_override;
   const double road_width = data.number_or("road_width_m", 0.0, Range::non_negative());
-  fitting::FcdataOptions fco;
-  fco.lane_width = data.number_or("lane_width_m", 3.5, Range::positive());
-  fitting::SongdoOptions so;
-  so.road_section = data.string_or("road_section", so.road_section);
-  so.fps = data.number_or("fps_hz", so.fps, Range::positive());
-  so.road_width = road_width;
-  if (c.format != "fcdata" && data.has("lane_width_m")) data.fail("lane_width_m", "is for format = \"fcdata\" only");
-  if (c.format != "songdo" && (data.has("road_section") || data.has("fps_hz")))
-    data.fail(data.has("road_section") ? "road_section" : "fps_hz", "is for format = \"songdo\" only");
+  fitting::TrajectoryReaderOptions options;
+  read_reader_options(data, format, road_width, options);
   fitting::TrajectorySet set;
   try {
-    if (c.format == "csv") set = fitting::read_trajectories(path);
-    else if (c.format == "fcdata") set = fitting::read_fcdata(path, fco);
-    else set = fitting::read_songdo(path, so);
+    set = fitting::read_trajectory_data(format, path, options);
   } catch (const std::invalid_argument& e) {
     throw InputError(e.what());
   }

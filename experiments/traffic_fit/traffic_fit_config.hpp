@@ -1,8 +1,13 @@
 #pragma once
 // Config of the traffic_fit kind. Units in the key names.
-//   [data]      file (relative to the config), format = "csv" | "fcdata" | "songdo",
-//               road_width_m (omit: the data's), lane_width_m (fcdata, default 3.5),
-//               road_section (songdo, default "1_2"), fps_hz (songdo, default 29.97)
+//   [data]      file (relative to the config), format = any of trajectory_format_names()
+//               ("csv", "fcdata", "songdo", "ngsim", "highd", "fcd"), road_width_m (omit: the
+//               data's), and the reader options of that format under the keys of
+//               fitting::reader_option_keys (units in the names; README and
+//               docs/trajectory_schema.md list them), e.g. lane_width_m (fcdata), road_section,
+//               fps_hz (songdo), location, t_min_s, t_max_s, vehicle_classes (ngsim),
+//               driving_direction (highd), road_origin_m, road_direction, vehicle_length_m (fcd);
+//               a key of another format is an error
 //   [cases]     step_s (graph and sample step, default 0.1), aov_y_deg (default 60),
 //               aov_x_deg (default 120), range_y_m (default 100), range_x_m (omit: unbounded),
 //               min_distance_m (default 0.1), sigma_x_m, sigma_y_m (residual scales, default 1)

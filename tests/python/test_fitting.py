@@ -99,8 +99,8 @@ def test_readers_name_the_file_and_line_of_bad_input(tmp_path):
     bad.write_text("id,t,x,y\n1,0.0,1.0,2.0\n1,0.1,abc,2.0\n")
     with pytest.raises(ValueError, match=r"bad\.csv:3"):
         mast.read_trajectories(bad)
-    with pytest.raises(ValueError, match="format 'ngsim'"):
-        mast.read_trajectories(bad, format="ngsim")
+    with pytest.raises(ValueError, match="unknown trajectory format 'osm'"):
+        mast.read_trajectories(bad, format="osm")
     with pytest.raises(ValueError, match="unknown option 'lane_width'"):
         mast.read_trajectories(bad, format="fcdata", options={"lane_width": 3.0})
     with pytest.raises(ValueError, match="unknown option 'fps_hz' for the fcdata format"):
