@@ -78,7 +78,7 @@ std::string scan_element(const Tag& tag, const Place& place, std::vector<Attribu
   std::size_t i = 1;
   while (i < end && !space(s[i])) ++i;
   std::string name = s.substr(1, i - 1);
-  if (name.empty()) place.fail(1, "tag without an element name");
+  if (name.empty()) place.fail(0, "tag without an element name");
   attributes.clear();
   while (true) {
     while (i < end && space(s[i])) ++i;
@@ -170,14 +170,14 @@ TrajectorySet parse_fcd(std::istream& in, const std::string& source, const FcdOp
     const Place place(source, tag);
     const std::string& s = tag.text;
     if (s.rfind("<?", 0) == 0) {
-      if (s.size() < 4 || s[s.size() - 2] != '?') place.fail(1, "processing instruction not closed by '?>'");
+      if (s.size() < 4 || s[s.size() - 2] != '?') place.fail(0, "processing instruction not closed by '?>'");
       return;
     }
     if (s.rfind("<!", 0) == 0) return;  // <!DOCTYPE ...>
     if (s.rfind("</", 0) == 0) {
       const std::string name(common::trim(std::string_view(s).substr(2, s.size() - 3)));
       if (open.empty() || open.back().first != name) {
-        place.fail(1, "closing tag </" + name + "> " +
+        place.fail(0, "closing tag </" + name + "> " +
                           (open.empty() ? std::string("without an open element")
                                         : "does not match <" + open.back().first + "> opened on line " +
                                               std::to_string(open.back().second)));
@@ -188,12 +188,12 @@ TrajectorySet parse_fcd(std::istream& in, const std::string& source, const FcdOp
     }
     bool empty = false;
     const std::string name = scan_element(tag, place, attributes, empty);
-    if (root_closed) place.fail(1, "element <" + name + "> after the end of <fcd-export>");
+    if (root_closed) place.fail(0, "element <" + name + "> after the end of <fcd-export>");
     if (!root_seen) {
-      if (name != "fcd-export") place.fail(1, "root element <" + name + "> is not <fcd-export>");
+      if (name != "fcd-export") place.fail(0, "root element <" + name + "> is not <fcd-export>");
       root_seen = true;
     } else if (name == "timestep") {
-      if (open.size() != 1) place.fail(1, "<timestep> inside <" + open.back().first + ">, expected directly in <fcd-export>");
+      if (open.size() != 1) place.fail(0, "<timestep> inside <" + open.back().first + ">, expected directly in <fcd-export>");
       const double t = number(place, name, "time");
       if (time_line != 0 && !(t > time)) {
         place.fail("<timestep> time " + shortest(t) + " s is not after " + shortest(time) + " s on line " +
@@ -202,7 +202,7 @@ TrajectorySet parse_fcd(std::istream& in, const std::string& source, const FcdOp
       time = t;
       time_line = tag.line;
     } else if (name == "vehicle") {
-      if (open.empty() || open.back().first != "timestep") place.fail(1, "<vehicle> outside a <timestep>");
+      if (open.empty() || open.back().first != "timestep") place.fail(0, "<vehicle> outside a <timestep>");
       const std::string* id = text("id");
       if (id == nullptr) place.fail("<vehicle> has no attribute 'id'");
       Sample smp;
