@@ -61,22 +61,22 @@ const std::vector<std::string>& as_texts(const ReaderOptionValue& v) {
 
 double positive(const ReaderOptionValue& v, const char* unit) {
   const double d = as_number(v);
-  if (!std::isfinite(d) || !(d > 0)) throw std::invalid_argument(shortest(d) + " must be finite and > 0 (" + unit + ")");
+  if (!std::isfinite(d) || !(d > 0)) throw std::invalid_argument("must be finite and > 0 (" + std::string(unit) + ")");
   return d;
 }
 double non_negative(const ReaderOptionValue& v, const char* unit) {
   const double d = as_number(v);
-  if (!std::isfinite(d) || d < 0) throw std::invalid_argument(shortest(d) + " must be finite and >= 0 (" + unit + ")");
+  if (!std::isfinite(d) || d < 0) throw std::invalid_argument("must be finite and >= 0 (" + std::string(unit) + ")");
   return d;
 }
 double finite(const ReaderOptionValue& v, const char* unit) {
   const double d = as_number(v);
-  if (!std::isfinite(d)) throw std::invalid_argument(shortest(d) + " must be finite (" + unit + ")");
+  if (!std::isfinite(d)) throw std::invalid_argument("must be finite (" + std::string(unit) + ")");
   return d;
 }
 int integer(double d, int min_value) {
   if (d != std::floor(d) || d < min_value || d > std::numeric_limits<int>::max())
-    throw std::invalid_argument(shortest(d) + " must be an integer >= " + std::to_string(min_value));
+    throw std::invalid_argument(shortest(d) + " is not an integer >= " + std::to_string(min_value));
   return static_cast<int>(d);
 }
 std::vector<double> pair(const ReaderOptionValue& v, const char* unit) {

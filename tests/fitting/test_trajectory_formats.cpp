@@ -41,8 +41,8 @@ TEST(TrajectoryFormats, OptionsAreSetWithTheirLimits) {
   const auto err = [&](F f, const std::string& key, const mf::ReaderOptionValue& v) {
     return error_of([&] { mf::set_reader_option(o, f, key, v); });
   };
-  EXPECT_EQ(err(F::ngsim, "frame_rate_hz", 0.0), "0 must be finite and > 0 (Hz)");
-  EXPECT_EQ(err(F::ngsim, "vehicle_classes", std::vector<double>{1.5}), "1.5 must be an integer >= 0");
+  EXPECT_EQ(err(F::ngsim, "frame_rate_hz", 0.0), "must be finite and > 0 (Hz)");
+  EXPECT_EQ(err(F::ngsim, "vehicle_classes", std::vector<double>{1.5}), "1.5 is not an integer >= 0");
   EXPECT_EQ(err(F::fcd, "vehicle_type_lengths_m", std::vector<std::string>{"truck"}), "'truck' is not TYPE=LENGTH with a length > 0 (m)");
   EXPECT_EQ(err(F::fcd, "road_direction", std::vector<double>{0, 0}), "must have a length > 0");
   EXPECT_EQ(err(F::songdo, "fps_hz", std::string("fast")), "must be a number");

@@ -107,3 +107,39 @@ def test_readers_name_the_file_and_line_of_bad_input(tmp_path):
         mast.read_trajectories(bad, format="fcdata", options={"fps_hz": 25.0})
     with pytest.raises(ValueError, match="unknown option 'lanes' for the csv format"):
         mast.read_trajectories(bad, options={"lanes": 3})
+
+
+def test_field_formats_read_through_the_one_format_list(tmp_path):
+    ngsim = tmp_path / "ngsim.csv"
+    ngsim.write_text(
+        "Vehicle_ID,Frame_ID,Local_X,Local_Y,v_length,v_Width,v_Class,Location\n"
+        "3,50,6,100,15,6,2,us-101\n3,51,6,104,15,6,2,us-101\n3,50,6,10,15,6,2,i-80\n3,51,6,14,15,6,2,i-80\n")
+    s = mast.read_trajectories(ngsim, format="ngsim", options={"location": "us-101", "vehicle_classes": [2]})
+    v = s["vehicles"][0]
+    assert v["t_s"].tolist() == [50 / 10.0, 51 / 10.0]
+    assert v["y_m"][1] == pytest.approx((104.0 - 15.0 / 2) * 0.3048, rel=1e-15)
+    assert v["length_m"] == pytest.approx(15.0 * 0.3048, rel=1e-15)
+    with pytest.raises(ValueError, match=r"ngsim\.csv:1: column 'Location': no row of location 'peachtree' \(locations: i-80, us-101\)"):
+        mast.read_trajectories(ngsim, format="ngsim", options={"location": "peachtree"})
+    with pytest.raises(ValueError, match=r"option 'frame_rate_hz' = 0.0: must be finite and > 0 \(Hz\)"):
+        mast.read_trajectories(ngsim, format="ngsim", options={"frame_rate_hz": 0.0})
+    with pytest.raises(ValueError, match="option 'location' = 3 has the wrong type"):
+        mast.read_trajectories(ngsim, format="ngsim", options={"location": 3})
+
+    fcd = tmp_path / "fcd.xml"
+    fcd.write_text(
+        '<fcd-export>\n'
+        '<timestep time="0.00"><vehicle id="car A" x="10" y="2" angle="90" type="car" speed="5"/></timestep>\n'
+        '<timestep time="1.00"><vehicle id="car A" x="15" y="2" angle="90" type="car" speed="5"/></timestep>\n'
+        '</fcd-export>\n')
+    s = mast.read_trajectories(fcd, format="fcd", options={"road_origin_m": [0.0, 4.0], "road_direction": [1.0, 0.0],
+                                                          "vehicle_type_lengths_m": ["car=4"]})
+    assert s["names"] == ["car A"]
+    v = s["vehicles"][0]
+    assert v["name"] == "car A"
+    assert v["y_m"].tolist() == pytest.approx([10.0 - 4.0 / 2, 15.0 - 4.0 / 2], abs=1e-12)
+    assert v["x_m"].tolist() == pytest.approx([4.0 - 2.0, 4.0 - 2.0], abs=1e-12)
+    assert v["vy_mps"].tolist() == pytest.approx([5.0, 5.0], abs=1e-12)
+    with pytest.raises(ValueError, match=r"fcd\.xml:2:\d+: attribute 'x' of <vehicle>: the value is not in quotes"):
+        fcd.write_text('<fcd-export>\n<timestep time="0"><vehicle id="a" x=1/></timestep>\n</fcd-export>\n')
+        mast.read_trajectories(fcd, format="fcd")
