@@ -57,17 +57,15 @@ struct StoredWeight {
   }
 };
 
-/// ds = f(s) for the modelled vehicles, with the pseudo-leader at leader_y; ds must have the
-/// size of s (no allocation, for the simulation's stages). `weight(list, i, k, e)` gives the
-/// weight of the k-th edge e of vehicle i's list: the stored one, or one that depends on
-/// parameters (the identification's weight exponent) as a Scalar.
+/// Rows [r0, r1) of the modelled vehicles of ds = f(s): entries 4 r0 .. 4 r1 - 1 of ds, each
+/// from s alone, so disjoint row ranges can be filled by different threads.
 template <class Scalar, class State, class Out, class Weight = StoredWeight>
-void lane_less_rhs_into(const LaneLessFrame& f, const LaneLessGains<Scalar>& p,
-                        const Scalar& leader_y, const State& s, Out& ds, Weight weight = {}) {
+void lane_less_rhs_rows(const LaneLessFrame& f, const LaneLessGains<Scalar>& p,
+                        const Scalar& leader_y, const State& s, Out& ds, Eigen::Index r0,
+                        Eigen::Index r1, Weight weight = {}) {
   using std::abs;
   const std::vector<int>& modelled = *f.modelled;
-  const auto k = static_cast<Eigen::Index>(modelled.size());
-  for (Eigen::Index r = 0; r < k; ++r) {
+  for (Eigen::Index r = r0; r < r1; ++r) {
     const int id = modelled[static_cast<std::size_t>(r)];
     const Scalar& x = s(4 * r), y = s(4 * r + 1), vx = s(4 * r + 2), vy = s(4 * r + 3);
     ds(4 * r) = vx;
@@ -123,6 +121,16 @@ void lane_less_rhs_into(const LaneLessFrame& f, const LaneLessGains<Scalar>& p,
     ds(4 * r + 2) = ax;
     ds(4 * r + 3) = ay;
   }
+}
+
+/// ds = f(s) for the modelled vehicles, with the pseudo-leader at leader_y; ds must have the
+/// size of s (no allocation, for the simulation's stages). `weight(list, i, k, e)` gives the
+/// weight of the k-th edge e of vehicle i's list: the stored one, or one that depends on
+/// parameters (the identification's weight exponent) as a Scalar.
+template <class Scalar, class State, class Out, class Weight = StoredWeight>
+void lane_less_rhs_into(const LaneLessFrame& f, const LaneLessGains<Scalar>& p,
+                        const Scalar& leader_y, const State& s, Out& ds, Weight weight = {}) {
+  lane_less_rhs_rows(f, p, leader_y, s, ds, 0, static_cast<Eigen::Index>(f.modelled->size()), weight);
 }
 
 /// s' = f(s) for the modelled vehicles, with the pseudo-leader at leader_y.

@@ -2,9 +2,11 @@
 
 #include <algorithm>
 #include <cmath>
+#include <memory>
 #include <sstream>
 #include <stdexcept>
 
+#include "mast/common/chunk_pool.hpp"
 #include "mast/dynamics/integrators/rk4.hpp"
 
 
@@ -32,6 +34,8 @@ void validate(const TrafficScene& scene, const std::vector<UnmodelledTrack>& tra
       bad_option("output_interval", o.output_interval, "s must be a positive multiple of step");
   }
   if (!(o.min_hold >= 0)) bad_option("min_hold", o.min_hold, "s must be >= 0");
+  if (o.threads < 0) bad_option("threads", o.threads, "must be >= 0 (0: one per core)");
+  if (!(std::isfinite(o.cone_skin) && o.cone_skin >= 0)) bad_option("cone_skin", o.cone_skin, "m must be >= 0 and finite");
   for (const UnmodelledTrack& tr : tracks) {
     if (tr.vehicle < 0 || tr.vehicle >= scene.size() ||
         scene.vehicles[static_cast<std::size_t>(tr.vehicle)].modelled)
@@ -42,6 +46,10 @@ void validate(const TrafficScene& scene, const std::vector<UnmodelledTrack>& tra
       if (!(tr.t[k] > tr.t[k - 1])) bad_option("track t", tr.t[k], "s must increase strictly");
   }
 }
+
+// Vehicles per chunk below which a loop stays on one thread: a chunk must outweigh waking a
+// thread (a few microseconds).
+constexpr std::size_t kMinVehiclesPerChunk = 256;
 
 struct Environment {
   std::vector<Vehicle> now;                  // every vehicle; unmodelled entries are moved
@@ -122,17 +130,35 @@ LaneLessTrace simulate_lane_less(const TrafficScene& scene,
       v.x = s(4 * r), v.y = s(4 * r + 1), v.vx = s(4 * r + 2), v.vy = s(4 * r + 3);
     }
   };
+  std::vector<int> along_road;  // sort_by_key's workspace for the overlap scan
+  SceneContacts contacts;
+  auto check_overlaps = [&](double t) {
+    footprint_contacts(current, along_road, contacts);
+    trace.overlaps.add(t, contacts);
+  };
   auto sample = [&](double t) {
     trace.samples.push_back({t, leader_at(t), current.vehicles});
   };
+  // A pool only when some loop can use it (visibility_cones_cgal.cpp splits the drivers alike).
+  std::unique_ptr<common::ChunkPool> pool;
+  const int threads = common::resolve_threads(o.threads);
+  if (threads > 1 && static_cast<std::size_t>(scene.size()) >= 2 * kMinVehiclesPerChunk)
+    pool = std::make_unique<common::ChunkPool>(threads);
+  trace.threads = pool ? threads : 1;
   ConeGraphs cones;  // reused at every rebuild
+  ConeCandidates candidates;
+  candidates.skin = o.cone_skin;
   auto build_into = [&](double t, InfluenceGraphs& out) {
     InfluenceOptions io;
     io.leader_y = leader_at(t);
     io.free_vehicles = o.free_vehicles;
     io.min_distance = o.min_distance;
     try {
-      cone_graphs(current, o.cones, ConeSearch::sorted_y, cones);
+      if (o.cone_skin > 0) {
+        cone_graphs(current, o.cones, candidates, cones, pool.get());
+      } else {
+        cone_graphs(current, o.cones, ConeSearch::sorted_y, cones, pool.get());
+      }
       influence_graphs(current, cones, o.cones, io, out);
     } catch (const std::invalid_argument& e) {
       std::ostringstream msg;
@@ -145,6 +171,7 @@ LaneLessTrace simulate_lane_less(const TrafficScene& scene,
   const long every = o.output_interval > 0 ? std::lround(o.output_interval / o.step) : 0;
   sync(0);
   sample(0);
+  check_overlaps(0);
   InfluenceGraphs graph, next;
   build_into(0, graph);
   double since_switch = 0;
@@ -164,6 +191,7 @@ LaneLessTrace simulate_lane_less(const TrafficScene& scene,
     if (u > 0) {
       sync(t0);
       trace.max_off_road = std::max(trace.max_off_road, off_road(current));
+      check_overlaps(t0);
       const double leader = leader_at(t0);
       if (o.fixed_graph) {
         if (o.reweight_every_step) reweight(graph, current, leader, o.min_distance);
@@ -189,7 +217,14 @@ LaneLessTrace simulate_lane_less(const TrafficScene& scene,
     const double h = (t1 - t0) / o.substeps;
     auto f = [&](double t, const Eigen::VectorXd& x, Eigen::VectorXd& out) {
       env.move_unmodelled(t);
-      lane_less_rhs_into(frame, p, leader_at(t), x, out);
+      const double leader = leader_at(t);
+      if (pool) {
+        pool->for_chunks(static_cast<std::size_t>(k), kMinVehiclesPerChunk, [&](std::size_t b, std::size_t e) {
+          lane_less_rhs_rows(frame, p, leader, x, out, static_cast<Eigen::Index>(b), static_cast<Eigen::Index>(e));
+        });
+      } else {
+        lane_less_rhs_into(frame, p, leader, x, out);
+      }
     };
     for (int q = 0; q < o.substeps; ++q) rk4_step_into(f, t0 + q * h, s, h, stages);
     since_switch += t1 - t0;
@@ -199,7 +234,9 @@ LaneLessTrace simulate_lane_less(const TrafficScene& scene,
       sync(t1);
       sample(t1);
     }
+    if (u + 1 == updates) check_overlaps(t1);
   }
+  trace.cone_list_rebuilds = candidates.rebuilds;
   return trace;
 }
 

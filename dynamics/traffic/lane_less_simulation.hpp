@@ -13,11 +13,15 @@
 // run a switched linear system with one matrix per interval (Theorem 12).
 // `fixed_graph` keeps the graph of t = 0 throughout: the homogeneous model of 7.3.
 //
+// Collisions: at every graph update and at the end the footprints are checked for overlaps and
+// their smallest separation (footprint_overlaps.hpp), scanning in the order along the road.
+//
 // Unmodelled vehicles follow a track (time samples of x and y, linear in between, velocity the
 // slope, the end velocity beyond the last sample) or, without one, their scene velocity.
 #include <limits>
 #include <vector>
 
+#include "mast/dynamics/traffic/footprint_overlaps.hpp"
 #include "mast/dynamics/traffic/influence_graphs.hpp"
 #include "mast/dynamics/traffic/lane_less_model.hpp"
 #include "mast/dynamics/traffic/traffic_scene.hpp"
@@ -49,6 +53,12 @@ struct LaneLessOptions {
   double min_hold = 0;         // s, hysteresis
   bool reweight_every_step = true;
   bool keep_graphs = false;    // store the graph of every interval (for figures, certificates)
+  // Threads for the cone graphs and the model's right-hand side (0: one per core); the run is
+  // the same, bit for bit, for any number.
+  int threads = 0;
+  // m, skin of the cones' Verlet lists (visibility_cones.hpp); 0: every candidate search from
+  // scratch. The graphs are the same either way.
+  double cone_skin = 0;
 };
 
 struct TrafficSample {
@@ -72,6 +82,9 @@ struct LaneLessTrace {
   long vehicle_updates = 0;             // updates x modelled vehicles
   int held_switches = 0;                // changes postponed by min_hold
   double max_off_road = 0;              // m, largest reach of a footprint beyond an edge
+  OverlapRecord overlaps;               // footprint overlaps at the updates and at the end
+  long cone_list_rebuilds = 0;          // Verlet-list rebuilds (cone_skin > 0)
+  int threads = 1;                      // threads used
 };
 
 /// Throws std::invalid_argument naming the option (or the scene's vehicle) that is out of

@@ -29,10 +29,31 @@
 // candidates: with a finite range and bounded density, O(n log n) for all graphs. (An
 // unbounded range makes the cones reach the end of the road, and the graphs themselves have
 // O(n^2) edges.) cone_graphs_brute_force tests every pair with CGAL's predicate alone.
+//
+// Threads: each driver's cones are independent, so the drivers are split in contiguous chunks
+// over a common::ChunkPool and each writes only its own lists; the graphs do not depend on the
+// number of threads.
+//
+// Verlet lists (ConeCandidates): a simulation moves every vehicle a little per step, so each
+// driver keeps its candidates between steps: the vehicles whose centres were inside the union
+// of its three query boxes grown by a skin s at the last rebuild. They hold every vehicle that
+// can meet a cone now as long as (i) no vehicle has moved more than s/2 since the rebuild and
+// (ii) no driver's query box has grown or moved out of its rebuild box by more than s/2; then
+// a centre inside a box now was inside the grown box then. Both are checked at every step and
+// any violation rebuilds all lists; the exact test then runs on the candidates only. Motion is
+// measured relative to the traffic's mean motion along the road since the rebuild: shifting
+// every vehicle by the same distance along Y moves every cone and every box by it and changes
+// no graph, and on a road everyone moves forward, so absolute displacements would force a
+// rebuild at every step. The graphs equal those built from scratch (tests; debug builds
+// compare at every call).
 #include <limits>
 #include <vector>
 
 #include "mast/dynamics/traffic/traffic_scene.hpp"
+
+namespace mast::common {
+class ChunkPool;
+}
 
 namespace mast::dynamics::traffic {
 
@@ -43,8 +64,7 @@ struct ConeOptions {
   double range_x = std::numeric_limits<double>::infinity();  // m, depth sideways, > 0
 };
 
-/// Per vehicle i: the ids of the vehicles inside its cones; ascending
-/// from the brute force, in the index's order from cone_graphs (deterministic for a scene).
+/// Per vehicle i: the ids of the vehicles inside its cones, ascending (every builder).
 struct ConeGraphs {
   std::vector<std::vector<int>> ahead, left, right;
   std::vector<int> search_order;  // workspace: the index's order, reused by the next build
@@ -73,9 +93,35 @@ enum class ConeSearch { sorted_y, kd_tree };
 /// Candidates + exact test. Validates the scene and the options.
 ConeGraphs cone_graphs(const TrafficScene& scene, const ConeOptions& options,
                        ConeSearch search = ConeSearch::sorted_y);
-/// The same into `out`, reusing its lists' memory (for a simulation's rebuild at every step).
+/// The same into `out`, reusing its lists' memory (for a simulation's rebuild at every step),
+/// the drivers split over `pool` when given.
 void cone_graphs(const TrafficScene& scene, const ConeOptions& options, ConeSearch search,
-                 ConeGraphs& out);
+                 ConeGraphs& out, common::ChunkPool* pool = nullptr);
+
+/// Verlet lists of cone candidates kept between calls (the rule above). Set `skin` (m, > 0)
+/// before the first call; the rest is state.
+struct ConeCandidates {
+  double skin = 2;     // m, s
+  long rebuilds = 0;   // calls that rebuilt the lists (the first one included)
+  long reuses = 0;     // calls that kept them
+
+  // State of the last rebuild.
+  int n = -1;
+  ConeOptions options;
+  std::vector<double> x, y;                 // centres at the rebuild
+  std::vector<double> window;               // per driver x0, x1, y0, y1: the grown box
+  std::vector<std::vector<int>> candidates;  // per driver, ids
+  std::vector<int> search_order;            // the sorted index's workspace
+  // Workspace of one call.
+  std::vector<char> invalid;
+};
+
+/// Cone graphs of `scene` from the Verlet lists in `lists`, rebuilding them when the rule above
+/// asks for it (or when the scene's size or the options changed; a change of the vehicles'
+/// sizes changes the query boxes, which (ii) checks).
+/// Same graphs as cone_graphs; validates the scene, the options and the skin.
+void cone_graphs(const TrafficScene& scene, const ConeOptions& options, ConeCandidates& lists,
+                 ConeGraphs& out, common::ChunkPool* pool = nullptr);
 
 /// Every pair, same triangles and predicate: the reference for tests.
 ConeGraphs cone_graphs_brute_force(const TrafficScene& scene, const ConeOptions& options);

@@ -7,13 +7,17 @@
 #include <CGAL/property_map.h>
 
 #include <algorithm>
+#include <array>
 #include <cmath>
+#include <functional>
 #include <iterator>
 #include <memory>
 #include <sstream>
 #include <stdexcept>
 #include <tuple>
 
+#include "mast/common/assert.hpp"
+#include "mast/common/chunk_pool.hpp"
 #include "mast/dynamics/traffic/sorted_order.hpp"
 #include "mast/dynamics/traffic/visibility_cones.hpp"
 
@@ -213,95 +217,254 @@ ConeGraphs cone_graphs_brute_force(const TrafficScene& scene, const ConeOptions&
   return g;
 }
 
+namespace {
+
+// Drivers per chunk below which a loop stays on one thread (a chunk must outweigh waking one).
+constexpr std::size_t kMinDriversPerChunk = 256;
+
+void for_drivers(common::ChunkPool* pool, int n, const std::function<void(std::size_t, std::size_t)>& body) {
+  if (pool != nullptr) {
+    pool->for_chunks(static_cast<std::size_t>(n), kMinDriversPerChunk, body);
+  } else {
+    body(0, static_cast<std::size_t>(n));
+  }
+}
+
+/// What every driver's queries share: the cones' reach, the largest half sizes, and the margin
+/// that covers the rounding of x +- w/2 and of the growth of the boxes.
+struct ConeSetup {
+  double farthest, tan_y, tan_x, half_length = 0, half_width = 0, extent, margin;
+
+  ConeSetup(const TrafficScene& scene, const ConeOptions& o)
+      : farthest(farthest_front(scene)), tan_y(std::tan(o.aov_y / 2)), tan_x(std::tan(o.aov_x / 2)),
+        extent(scene.road.width) {
+    for (const Vehicle& v : scene.vehicles) {
+      half_length = std::max(half_length, v.length / 2);
+      half_width = std::max(half_width, v.width / 2);
+      extent = std::max(extent, std::abs(v.y) + v.length);
+    }
+    margin = 1e-6 + 1e-12 * extent;
+  }
+};
+
+/// One cone of a driver with its candidate box: every vehicle whose centre lies in the
+/// triangle's bounding box grown by the largest half sizes (a footprint touching the triangle
+/// has its centre there).
+struct Query {
+  PreparedCone cone;
+  double x0, x1, y0, y1;
+
+  bool holds(double x, double y) const { return y >= y0 && y <= y1 && x >= x0 && x <= x1; }
+};
+
+struct DriverQueries {
+  Query q[3];  // ahead, left, right (kSides)
+
+  DriverQueries(const TrafficScene& scene, int i, const ConeOptions& o, const ConeSetup& c)
+      : q{query(scene, i, ConeSide::ahead, o, c), query(scene, i, ConeSide::left, o, c),
+          query(scene, i, ConeSide::right, o, c)} {}
+
+  static Query query(const TrafficScene& scene, int i, ConeSide side, const ConeOptions& o, const ConeSetup& c) {
+    const ConeTriangle t = triangle_of(scene, i, side, o, c.farthest, c.tan_y, c.tan_x);
+    double size = c.extent;
+    for (int k = 0; k < 3; ++k) size = std::max({size, std::abs(t.x[k]), std::abs(t.y[k])});
+    const PreparedCone cone(t, 1e-10 * (1 + size));  // eps: see PreparedCone::quick
+    return Query{cone, cone.xmin - c.half_width - c.margin, cone.xmax + c.half_width + c.margin,
+                 cone.ymin - c.half_length - c.margin, cone.ymax + c.half_length + c.margin};
+  }
+  /// The box that covers the three: x0, x1, y0, y1.
+  std::array<double, 4> union_box() const {
+    return {std::min({q[0].x0, q[1].x0, q[2].x0}), std::max({q[0].x1, q[1].x1, q[2].x1}),
+            std::min({q[0].y0, q[1].y0, q[2].y0}), std::max({q[0].y1, q[1].y1, q[2].y1})};
+  }
+  /// Tests candidate j (centre x, y) against the three cones, appending it to i's lists.
+  void test(ConeGraphs& g, int i, int j, const Vehicle& v) const {
+    for (int k = 0; k < 3; ++k)
+      if (q[k].holds(v.x, v.y) && meets(q[k].cone, v)) list_of(g, kSides[k], i).push_back(j);
+  }
+};
+
+/// Centres sorted along the road: a window of y is a binary search and a scan.
+struct SortedIndex {
+  std::vector<double> y, x;  // centres in `order`
+  const std::vector<int>* order = nullptr;
+
+  SortedIndex(const TrafficScene& scene, std::vector<int>& cached_order) : order(&cached_order) {
+    const int n = scene.size();
+    std::vector<double> key(static_cast<std::size_t>(n));
+    for (int j = 0; j < n; ++j) key[static_cast<std::size_t>(j)] = scene.vehicles[static_cast<std::size_t>(j)].y;
+    sort_by_key(cached_order, key);  // from the previous build's order when it is reused
+    y.reserve(static_cast<std::size_t>(n));
+    x.reserve(static_cast<std::size_t>(n));
+    for (int j : cached_order) {
+      y.push_back(scene.vehicles[static_cast<std::size_t>(j)].y);
+      x.push_back(scene.vehicles[static_cast<std::size_t>(j)].x);
+    }
+  }
+  /// f(k) for every position k with y0 <= y[k] <= y1.
+  template <class F>
+  void scan(double y0, double y1, F f) const {
+    auto k = static_cast<std::size_t>(std::lower_bound(y.begin(), y.end(), y0) - y.begin());
+    for (; k < y.size() && y[k] <= y1; ++k) f(k);
+  }
+};
+
+void sort_lists(ConeGraphs& g, int i) {
+  for (ConeSide side : kSides) {
+    std::vector<int>& l = list_of(g, side, i);
+    std::sort(l.begin(), l.end());
+  }
+}
+
+}  // namespace
+
 ConeGraphs cone_graphs(const TrafficScene& scene, const ConeOptions& o, ConeSearch search) {
   ConeGraphs g;
   cone_graphs(scene, o, search, g);
   return g;
 }
 
-void cone_graphs(const TrafficScene& scene, const ConeOptions& o, ConeSearch search, ConeGraphs& g) {
+void cone_graphs(const TrafficScene& scene, const ConeOptions& o, ConeSearch search, ConeGraphs& g,
+                 common::ChunkPool* pool) {
   validate_scene(scene, false);
   validate_cone_options(o);
   const int n = scene.size();
   reset(g, n);
   if (n == 0) return;
-  const double farthest = farthest_front(scene);
-  const double tan_y = std::tan(o.aov_y / 2), tan_x = std::tan(o.aov_x / 2);
-  double half_length = 0, half_width = 0, extent = scene.road.width;
-  for (const Vehicle& v : scene.vehicles) {
-    half_length = std::max(half_length, v.length / 2);
-    half_width = std::max(half_width, v.width / 2);
-    extent = std::max(extent, std::abs(v.y) + v.length);
-  }
-  // Candidates: every vehicle whose centre lies in the triangle's bounding box grown by the
-  // largest half sizes (a footprint touching the triangle has its centre there); the margin
-  // covers the rounding of x +- w/2 and of the growth itself.
-  const double margin = 1e-6 + 1e-12 * extent;
-
-  // sorted_y: centres sorted along the road, a box is a binary search and a scan.
-  std::vector<int> by_y;
-  std::vector<double> sorted_y, sorted_x;  // centres in by_y order, contiguous for the scan
-  std::unique_ptr<Tree> tree;
+  const ConeSetup setup(scene, o);
   if (search == ConeSearch::sorted_y) {
-    std::vector<double> key(static_cast<std::size_t>(n));
-    for (int j = 0; j < n; ++j) key[static_cast<std::size_t>(j)] = scene.vehicles[static_cast<std::size_t>(j)].y;
-    sort_by_key(g.search_order, key);  // from the previous build's order when g is reused
-    by_y = g.search_order;
-    sorted_y.reserve(static_cast<std::size_t>(n));
-    sorted_x.reserve(static_cast<std::size_t>(n));
-    for (int j : by_y) {
-      sorted_y.push_back(scene.vehicles[static_cast<std::size_t>(j)].y);
-      sorted_x.push_back(scene.vehicles[static_cast<std::size_t>(j)].x);
-    }
-  } else {
-    std::vector<PointAndId> centres;
-    centres.reserve(static_cast<std::size_t>(n));
-    for (int j = 0; j < n; ++j)
-      centres.emplace_back(Point(scene.vehicles[static_cast<std::size_t>(j)].x, scene.vehicles[static_cast<std::size_t>(j)].y), j);
-    tree = std::make_unique<Tree>(centres.begin(), centres.end());
-    tree->build();
-  }
-  std::vector<PointAndId> found;
-  for (int i = 0; i < n; ++i) {
-    struct Query {
-      PreparedCone cone;
-      double x0, x1, y0, y1;
-      std::vector<int>* out;
-    };
-    auto query = [&](ConeSide side) {
-      const ConeTriangle c = triangle_of(scene, i, side, o, farthest, tan_y, tan_x);
-      double size = extent;
-      for (int q = 0; q < 3; ++q) size = std::max({size, std::abs(c.x[q]), std::abs(c.y[q])});
-      const PreparedCone cone(c, 1e-10 * (1 + size));  // eps: see PreparedCone::quick
-      return Query{cone, cone.xmin - half_width - margin, cone.xmax + half_width + margin,
-                   cone.ymin - half_length - margin, cone.ymax + half_length + margin, &list_of(g, side, i)};
-    };
-    const Query queries[3] = {query(ConeSide::ahead), query(ConeSide::left), query(ConeSide::right)};
-    if (search == ConeSearch::sorted_y) {
-      // One scan of the window that covers the three boxes.
-      const double y0 = std::min({queries[0].y0, queries[1].y0, queries[2].y0});
-      const double y1 = std::max({queries[0].y1, queries[1].y1, queries[2].y1});
-      auto k = static_cast<std::size_t>(std::lower_bound(sorted_y.begin(), sorted_y.end(), y0) - sorted_y.begin());
-      for (; k < sorted_y.size() && sorted_y[k] <= y1; ++k) {
-        const int j = by_y[k];
-        if (j == i) continue;
-        const double xj = sorted_x[k], yj = sorted_y[k];
-        for (const Query& q : queries)
-          if (yj >= q.y0 && yj <= q.y1 && xj >= q.x0 && xj <= q.x1 &&
-              meets(q.cone, scene.vehicles[static_cast<std::size_t>(j)]))
-            q.out->push_back(j);
+    const SortedIndex index(scene, g.search_order);
+    for_drivers(pool, n, [&](std::size_t begin, std::size_t end) {
+      for (auto i = static_cast<int>(begin); i < static_cast<int>(end); ++i) {
+        const DriverQueries dq(scene, i, o, setup);
+        const std::array<double, 4> box = dq.union_box();  // one scan covers the three boxes
+        index.scan(box[2], box[3], [&](std::size_t k) {
+          const int j = (*index.order)[k];
+          if (j != i) dq.test(g, i, j, scene.vehicles[static_cast<std::size_t>(j)]);
+        });
+        sort_lists(g, i);
       }
-    } else {
-      for (const Query& q : queries) {
+    });
+    return;
+  }
+  std::vector<PointAndId> centres;
+  centres.reserve(static_cast<std::size_t>(n));
+  for (int j = 0; j < n; ++j)
+    centres.emplace_back(Point(scene.vehicles[static_cast<std::size_t>(j)].x, scene.vehicles[static_cast<std::size_t>(j)].y), j);
+  Tree tree(centres.begin(), centres.end());
+  tree.build();  // before the threads search it concurrently
+  for_drivers(pool, n, [&](std::size_t begin, std::size_t end) {
+    std::vector<PointAndId> found;
+    for (auto i = static_cast<int>(begin); i < static_cast<int>(end); ++i) {
+      const DriverQueries dq(scene, i, o, setup);
+      for (int k = 0; k < 3; ++k) {
+        const Query& q = dq.q[k];
         found.clear();
-        tree->search(std::back_inserter(found), Box(Point(q.x0, q.y0), Point(q.x1, q.y1)));
+        tree.search(std::back_inserter(found), Box(Point(q.x0, q.y0), Point(q.x1, q.y1)));
         for (const PointAndId& p : found) {
           const int j = std::get<1>(p);
-          if (j != i && meets(q.cone, scene.vehicles[static_cast<std::size_t>(j)])) q.out->push_back(j);
+          if (j != i && meets(q.cone, scene.vehicles[static_cast<std::size_t>(j)]))
+            list_of(g, kSides[k], i).push_back(j);
         }
       }
+      sort_lists(g, i);
+    }
+  });
+}
+
+void cone_graphs(const TrafficScene& scene, const ConeOptions& o, ConeCandidates& lists, ConeGraphs& g,
+                 common::ChunkPool* pool) {
+  validate_scene(scene, false);
+  validate_cone_options(o);
+  if (!(std::isfinite(lists.skin) && lists.skin > 0)) {
+    std::ostringstream msg;
+    msg << "visibility cones: Verlet skin = " << lists.skin << " m must be > 0 and finite";
+    throw std::invalid_argument(msg.str());
+  }
+  const int n = scene.size();
+  reset(g, n);
+  if (n == 0) return;
+  const ConeSetup setup(scene, o);
+  const double s = lists.skin;
+  // Rounding of the displacements and of the shifted boxes, far below the skin.
+  const double tol = 1e-9 * (1 + setup.extent);
+  auto test_candidates = [&](std::size_t i, const DriverQueries& dq) {
+    for (int j : lists.candidates[i]) dq.test(g, static_cast<int>(i), j, scene.vehicles[static_cast<std::size_t>(j)]);
+    sort_lists(g, static_cast<int>(i));
+  };
+
+  // (i) of the rule, relative to the mean motion along the road since the rebuild.
+  bool valid = lists.n == n && lists.options.aov_y == o.aov_y && lists.options.aov_x == o.aov_x &&
+               lists.options.range_y == o.range_y && lists.options.range_x == o.range_x;
+  double shift = 0;
+  if (valid) {
+    for (int j = 0; j < n; ++j) shift += scene.vehicles[static_cast<std::size_t>(j)].y - lists.y[static_cast<std::size_t>(j)];
+    shift /= n;
+    const double reach2 = s * s / 4;
+    for (int j = 0; j < n && valid; ++j) {
+      const Vehicle& v = scene.vehicles[static_cast<std::size_t>(j)];
+      const double dx = v.x - lists.x[static_cast<std::size_t>(j)];
+      const double dy = v.y - shift - lists.y[static_cast<std::size_t>(j)];
+      valid = dx * dx + dy * dy <= reach2;
     }
   }
+  // (ii) per driver, testing its candidates when it holds; a driver that breaks it makes the
+  // whole step rebuild.
+  if (valid) {
+    lists.invalid.assign(static_cast<std::size_t>(n), 0);
+    for_drivers(pool, n, [&](std::size_t begin, std::size_t end) {
+      const double grow = s / 2 + tol;
+      for (std::size_t i = begin; i < end; ++i) {
+        const DriverQueries dq(scene, static_cast<int>(i), o, setup);
+        const std::array<double, 4> b = dq.union_box();
+        const double* w = &lists.window[4 * i];
+        if (b[0] - grow >= w[0] && b[1] + grow <= w[1] && b[2] - shift - grow >= w[2] && b[3] - shift + grow <= w[3]) {
+          test_candidates(i, dq);
+        } else {
+          lists.invalid[i] = 1;
+        }
+      }
+    });
+    valid = std::none_of(lists.invalid.begin(), lists.invalid.end(), [](char c) { return c != 0; });
+  }
+  if (valid) {
+    ++lists.reuses;
+  } else {
+    ++lists.rebuilds;
+    reset(g, n);
+    lists.n = n;
+    lists.options = o;
+    lists.x.resize(static_cast<std::size_t>(n));
+    lists.y.resize(static_cast<std::size_t>(n));
+    for (int j = 0; j < n; ++j) {
+      lists.x[static_cast<std::size_t>(j)] = scene.vehicles[static_cast<std::size_t>(j)].x;
+      lists.y[static_cast<std::size_t>(j)] = scene.vehicles[static_cast<std::size_t>(j)].y;
+    }
+    lists.window.resize(4 * static_cast<std::size_t>(n));
+    lists.candidates.resize(static_cast<std::size_t>(n));
+    const SortedIndex index(scene, lists.search_order);
+    for_drivers(pool, n, [&](std::size_t begin, std::size_t end) {
+      for (std::size_t i = begin; i < end; ++i) {
+        const DriverQueries dq(scene, static_cast<int>(i), o, setup);
+        const std::array<double, 4> b = dq.union_box();
+        double* w = &lists.window[4 * i];
+        w[0] = b[0] - s, w[1] = b[1] + s, w[2] = b[2] - s, w[3] = b[3] + s;
+        std::vector<int>& c = lists.candidates[i];
+        c.clear();
+        index.scan(w[2], w[3], [&](std::size_t k) {
+          const int j = (*index.order)[k];
+          if (j != static_cast<int>(i) && index.x[k] >= w[0] && index.x[k] <= w[1]) c.push_back(j);
+        });
+        test_candidates(i, dq);
+      }
+    });
+  }
+#ifndef NDEBUG
+  ConeGraphs scratch;
+  cone_graphs(scene, o, ConeSearch::sorted_y, scratch);
+  MAST_ASSERT(scratch.ahead == g.ahead && scratch.left == g.left && scratch.right == g.right,
+              "the cone graphs from the Verlet lists differ from those built from scratch");
+#endif
 }
 
 }  // namespace mast::dynamics::traffic

@@ -40,6 +40,11 @@ double neighbour_value(const tr::Influence& e, const std::vector<tr::Vehicle>& v
   return along ? v[static_cast<std::size_t>(e.from)].y : v[static_cast<std::size_t>(e.from)].x;
 }
 
+/// [a, b] for a pair of vehicle ids, null when there is none (a < 0).
+nlohmann::json id_pair(int a, int b) {
+  return a < 0 ? nlohmann::json(nullptr) : nlohmann::json::array({a, b});
+}
+
 class LaneLessExperiment : public Experiment {
  public:
   explicit LaneLessExperiment(Setup s) : s_(std::move(s)) {}
@@ -159,6 +164,20 @@ class LaneLessExperiment : public Experiment {
        << " m/s, max |v_x| = " << fixed(lateral_speed, 4) << " m/s, max |(y_0 - y_i) - layer_i (g_y + k~ v_y0)| = "
        << fixed(layer_error, 3) << " m, max |x_i - weighted average of neighbours| = " << fixed(average_error, 3)
        << " m (Theorems 8-10 predict 0 for a fixed graph as t grows).\n";
+    const tr::OverlapRecord& ov = trace.overlaps;
+    auto pair = [](int a, int b) { return "vehicles " + std::to_string(a) + " and " + std::to_string(b); };
+    md << "Footprints over " << ov.instants << " instants (every graph update and the end): ";
+    if (ov.events == 0) {
+      md << "no overlap";
+    } else {
+      md << ov.events << " overlapping (pair, instant) events, the first at t = " << fixed(ov.first_t, 1)
+         << " s (" << pair(ov.first_a, ov.first_b) << "), the deepest " << fixed(ov.max_depth, 3)
+         << " m at t = " << fixed(ov.max_depth_t, 1) << " s (" << pair(ov.max_depth_a, ov.max_depth_b) << ")";
+    }
+    if (std::isfinite(ov.min_separation))
+      md << "; smallest separation " << fixed(ov.min_separation, 3) << " m at t = " << fixed(ov.min_separation_t, 1)
+         << " s (" << pair(ov.min_separation_a, ov.min_separation_b) << ")";
+    md << ".\n";
     if (s_.certify)
       md << "Theorem 12: certified dwell time " << fixed(certified, 3) << " s (" << cert_status
          << "); shortest measured dwell " << fixed(min_dwell, 2) << " s.\n";
@@ -187,6 +206,16 @@ class LaneLessExperiment : public Experiment {
                       {"end_max_lateral_average_error_m", average_error},
                       {"target_layer_spacing_m", spacing},
                       {"max_off_road_m", trace.max_off_road},
+                      {"overlap_instants_checked", ov.instants},
+                      {"overlap_events", ov.events},
+                      {"first_overlap_t_s", number_or_null(ov.first_t)},
+                      {"first_overlap_pair", id_pair(ov.first_a, ov.first_b)},
+                      {"max_penetration_depth_m", ov.max_depth},
+                      {"max_penetration_t_s", number_or_null(ov.max_depth_t)},
+                      {"max_penetration_pair", id_pair(ov.max_depth_a, ov.max_depth_b)},
+                      {"min_separation_m", number_or_null(ov.min_separation)},
+                      {"min_separation_t_s", number_or_null(ov.min_separation_t)},
+                      {"min_separation_pair", id_pair(ov.min_separation_a, ov.min_separation_b)},
                       {"certificate", cert_json},
                       {"certified_dwell_time_s", number_or_null(certified)},
                       {"certificate_status", cert_status},

@@ -98,6 +98,8 @@ TrafficConfig read_traffic_config(const ConfigTable& root) {
   o.min_hold = sim.number_or("min_hold_s", 0.0, Range::non_negative());
   o.reweight_every_step = sim.boolean_or("reweight_every_step", !o.fixed_graph);
   o.keep_graphs = true;
+  o.threads = static_cast<int>(sim.integer_or("threads", 0, Range::between(0, 1024)));
+  o.cone_skin = sim.number_or("cone_skin_m", 0.0, Range{0.0, 1e3, true, true});
 
   const std::vector<ConfigTable> vehicles = root.tables("vehicles");
   if (vehicles.empty()) root.fail("vehicles", "needs at least one [[vehicles]] table");
@@ -132,7 +134,8 @@ nlohmann::json TrafficConfig::inputs() const {
           {"simulation",
            {{"duration_s", o.duration}, {"step_s", o.step}, {"substeps", o.substeps},
             {"output_interval_s", o.output_interval}, {"fixed_graph", o.fixed_graph},
-            {"min_hold_s", o.min_hold}, {"reweight_every_step", o.reweight_every_step}}},
+            {"min_hold_s", o.min_hold}, {"reweight_every_step", o.reweight_every_step},
+            {"threads", o.threads}, {"cone_skin_m", o.cone_skin}}},
           {"vehicles", vehicles},
           {"tracks", static_cast<int>(tracks.size())}};
 }

@@ -8,7 +8,9 @@
 //                 v_y0_mps, leader_y0_m (omit: g_y + k~ v_y0 ahead of the foremost modelled
 //                 vehicle), free_vehicles = "error" | "preferred_speed", min_distance_m
 //   [simulation]  duration_s, step_s (graph update period), substeps, output_interval_s,
-//                 fixed_graph, min_hold_s (hysteresis), reweight_every_step
+//                 fixed_graph, min_hold_s (hysteresis), reweight_every_step, threads (0: one
+//                 per core; the run does not depend on it), cone_skin_m (>= 0, the cones'
+//                 Verlet skin; 0: candidates from scratch at every step)
 //   [[vehicles]]  x_m, y_m (centre), vx_mps, vy_mps, length_m, width_m, class (a name),
 //                 modelled (default true); unmodelled ones may give a track:
 //                 track_t_s, track_x_m, track_y_m (same lengths, t increasing)

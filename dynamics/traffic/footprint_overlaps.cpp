@@ -1,0 +1,117 @@
+#include "mast/dynamics/traffic/footprint_overlaps.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <tuple>
+
+#include "mast/dynamics/traffic/sorted_order.hpp"
+
+namespace mast::dynamics::traffic {
+
+namespace {
+
+/// Takes pair (a, b) into `out`: an overlap when both gaps are negative, and the closest pair
+/// (ties: the smallest ids).
+void consider(const TrafficScene& scene, int a, int b, SceneContacts& out) {
+  if (a > b) std::swap(a, b);
+  const FootprintGaps g = footprint_gaps(scene.vehicles[static_cast<std::size_t>(a)],
+                                         scene.vehicles[static_cast<std::size_t>(b)]);
+  if (g.x < 0 && g.y < 0) out.overlaps.push_back({a, b, std::min(-g.x, -g.y)});
+  const double s = footprint_separation(g);
+  if (s < out.min_separation ||
+      (s == out.min_separation && std::tie(a, b) < std::tie(out.closest_a, out.closest_b))) {
+    out.min_separation = s;
+    out.closest_a = a, out.closest_b = b;
+  }
+}
+
+void clear(SceneContacts& out) {
+  out.overlaps.clear();
+  out.min_separation = std::numeric_limits<double>::infinity();
+  out.closest_a = out.closest_b = -1;
+}
+
+void sort_overlaps(SceneContacts& out) {
+  std::sort(out.overlaps.begin(), out.overlaps.end(), [](const FootprintOverlap& p, const FootprintOverlap& q) {
+    return std::tie(p.a, p.b) < std::tie(q.a, q.b);
+  });
+}
+
+}  // namespace
+
+FootprintGaps footprint_gaps(const Vehicle& a, const Vehicle& b) {
+  return {std::abs(a.x - b.x) - (a.width + b.width) / 2, std::abs(a.y - b.y) - (a.length + b.length) / 2};
+}
+
+double footprint_separation(const FootprintGaps& g) {
+  if (g.x <= 0 && g.y <= 0) return 0;
+  if (g.y <= 0) return g.x;
+  if (g.x <= 0) return g.y;
+  return std::sqrt(g.x * g.x + g.y * g.y);
+}
+
+void footprint_contacts(const TrafficScene& scene, std::vector<int>& order, SceneContacts& out) {
+  clear(out);
+  const int n = scene.size();
+  std::vector<double> key(static_cast<std::size_t>(n));
+  double max_length = 0;
+  for (int j = 0; j < n; ++j) {
+    const Vehicle& v = scene.vehicles[static_cast<std::size_t>(j)];
+    key[static_cast<std::size_t>(j)] = v.y;
+    max_length = std::max(max_length, v.length);
+  }
+  sort_by_key(order, key);
+  for (std::size_t k = 0; k < order.size(); ++k) {
+    const int a = order[k];
+    const Vehicle& va = scene.vehicles[static_cast<std::size_t>(a)];
+    const double reach = (va.length + max_length) / 2;
+    for (std::size_t q = k + 1; q < order.size(); ++q) {
+      const int b = order[q];
+      // gap_y of (a, b) is at least this (|y_b - y_a| = y_b - y_a in this order), so no later
+      // vehicle is closer than the best pair or overlaps once it exceeds min_separation >= 0.
+      const double lower = (key[static_cast<std::size_t>(b)] - va.y) - reach;
+      if (lower > out.min_separation) break;
+      consider(scene, a, b, out);
+    }
+  }
+  sort_overlaps(out);
+}
+
+SceneContacts footprint_contacts(const TrafficScene& scene) {
+  std::vector<int> order;
+  SceneContacts out;
+  footprint_contacts(scene, order, out);
+  return out;
+}
+
+SceneContacts footprint_contacts_all_pairs(const TrafficScene& scene) {
+  SceneContacts out;
+  for (int a = 0; a < scene.size(); ++a)
+    for (int b = a + 1; b < scene.size(); ++b) consider(scene, a, b, out);
+  sort_overlaps(out);
+  return out;
+}
+
+void OverlapRecord::add(double t, const SceneContacts& c) {
+  ++instants;
+  events += static_cast<long>(c.overlaps.size());
+  const FootprintOverlap* deepest = nullptr;
+  for (const FootprintOverlap& o : c.overlaps)
+    if (deepest == nullptr || o.depth > deepest->depth) deepest = &o;
+  if (deepest != nullptr && std::isnan(first_t)) {
+    first_t = t;
+    first_a = deepest->a, first_b = deepest->b;
+  }
+  if (deepest != nullptr && deepest->depth > max_depth) {
+    max_depth = deepest->depth;
+    max_depth_t = t;
+    max_depth_a = deepest->a, max_depth_b = deepest->b;
+  }
+  if (c.min_separation < min_separation) {
+    min_separation = c.min_separation;
+    min_separation_t = t;
+    min_separation_a = c.closest_a, min_separation_b = c.closest_b;
+  }
+}
+
+}  // namespace mast::dynamics::traffic
