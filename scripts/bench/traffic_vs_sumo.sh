@@ -23,7 +23,7 @@ work="$(mktemp -d)"
 trap 'rm -rf "$work"' EXIT
 
 echo "== mast: LaneLessScaleCase"
-"$build/tests/benchmarks/mast_bench" --benchmark_filter='LaneLessScaleCase' \
+"$build/tests/benchmarks/mast_bench" --benchmark_filter='LaneLessScaleCase/threads:1/skin_cm:0' \
   --benchmark_format=json > "$work/mast.json"
 mast_ups=$(/usr/bin/python3 -c "import json,sys; b=json.load(open(sys.argv[1]))['benchmarks'][0]; print(b['vehicle_updates_per_s'])" "$work/mast.json")
 mast_s=$(/usr/bin/python3 -c "import json,sys; b=json.load(open(sys.argv[1]))['benchmarks'][0]; print(b['real_time'])" "$work/mast.json")

@@ -6,7 +6,13 @@
 // is the all-pairs builder at the same n (only up to 10^3: it is O(n^2)); ConeGraphsKdTree is
 // the same search through a CGAL Kd-tree.
 //
-// LaneLessScaleCase: the scale case, the same as scripts/bench/sumo_scale_case.py runs
+// ConeGraphsSteps/skin_cm/threads: the cone graphs of the scale case's 10,000 vehicles at each
+// of 100 steps of 0.1 s of motion (speeds 10 +- 1 m/s along the road, lateral drifts up to
+// 0.3 m/s), from scratch (skin 0) or from Verlet lists with that skin, on 1 or 2 threads. The
+// motion (O(n) per step) is inside the timing for all variants alike. Counter rebuilds: the
+// fraction of steps that rebuilt the lists.
+//
+// LaneLessScaleCase/threads/skin_cm: the scale case, the same as scripts/bench/sumo_scale_case.py runs
 // in SUMO: a straight one-way road 20 km x 12 m, 10,000 vehicles (70 % cars 4.5 m x 1.8 m, 30 %
 // motorcycles 2.0 m x 0.8 m), 60 s at 10 Hz, every graph rebuilt at every step. Counter
 // vehicle_updates_per_s = 10,000 x 600 / wall time of the run.
@@ -14,6 +20,9 @@
 #include <benchmark/benchmark.h>
 
 #include <chrono>
+#include <random>
+
+#include "mast/common/chunk_pool.hpp"
 
 #include "mast/dynamics/traffic/influence_graphs.hpp"
 #include "mast/dynamics/traffic/lane_less_simulation.hpp"
@@ -61,6 +70,49 @@ void ConeGraphsBruteForce(benchmark::State& state) {
 }
 BENCHMARK(ConeGraphsBruteForce)->RangeMultiplier(10)->Range(100, 1000)->Unit(benchmark::kMillisecond);
 
+void ConeGraphsSteps(benchmark::State& state) {
+  const int n = 10'000;
+  const double skin = static_cast<double>(state.range(0)) / 100;
+  const int threads = static_cast<int>(state.range(1));
+  const tr::TrafficScene start = dense_scene(n);
+  const tr::ConeOptions cones = scale_cones();
+  std::mt19937_64 rng(2);
+  std::uniform_real_distribution<double> unit(-1, 1);
+  std::vector<double> vx(static_cast<std::size_t>(n)), vy(static_cast<std::size_t>(n));
+  for (int i = 0; i < n; ++i) vx[static_cast<std::size_t>(i)] = 0.3 * unit(rng), vy[static_cast<std::size_t>(i)] = 10 + unit(rng);
+  mast::common::ChunkPool pool(threads);
+  long steps = 0, rebuilds = 0;
+  for (auto _ : state) {
+    tr::TrafficScene s = start;
+    tr::ConeCandidates lists;
+    lists.skin = skin > 0 ? skin : 1;
+    tr::ConeGraphs g;
+    for (int step = 0; step < 100; ++step) {
+      if (skin > 0) {
+        tr::cone_graphs(s, cones, lists, g, &pool);
+      } else {
+        tr::cone_graphs(s, cones, tr::ConeSearch::sorted_y, g, &pool);
+      }
+      benchmark::DoNotOptimize(g.ahead.data());
+      for (std::size_t i = 0; i < s.vehicles.size(); ++i) {
+        tr::Vehicle& v = s.vehicles[i];
+        v.y += 0.1 * vy[i];
+        v.x += 0.1 * vx[i];
+        if (v.left() < 0 || v.right() > s.road.width) vx[i] = -vx[i];
+      }
+    }
+    steps += 100;
+    rebuilds += skin > 0 ? lists.rebuilds : 100;
+  }
+  state.counters["rebuilds"] = static_cast<double>(rebuilds) / static_cast<double>(steps);
+  state.SetItemsProcessed(state.iterations() * 100 * n);
+}
+BENCHMARK(ConeGraphsSteps)
+    ->ArgNames({"skin_cm", "threads"})
+    ->ArgsProduct({{0, 50, 100, 200}, {1, 2}})
+    ->Unit(benchmark::kMillisecond)
+    ->UseRealTime();
+
 void InfluenceGraphs(benchmark::State& state) {
   const tr::TrafficScene scene = dense_scene(static_cast<int>(state.range(0)));
   const tr::ConeOptions cones = scale_cones();
@@ -84,19 +136,39 @@ void LaneLessScaleCase(benchmark::State& state) {
   o.duration = 60;
   o.step = 0.1;
   o.output_interval = 0;
-  long updates = 0, switches = 0;
-  double seconds = 0;
+  o.threads = static_cast<int>(state.range(0));
+  o.cone_skin = static_cast<double>(state.range(1)) / 100;
+  long updates = 0, switches = 0, rebuilds = 0, overlaps = 0;
+  double seconds = 0, separation = 0, first_overlap = 0, depth = 0;
   for (auto _ : state) {
     const auto t0 = std::chrono::steady_clock::now();
     const tr::LaneLessTrace trace = tr::simulate_lane_less(scene, {}, o);
     seconds += std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
     updates += trace.vehicle_updates;
     switches += static_cast<long>(trace.switches.size());
+    rebuilds += trace.cone_list_rebuilds;
+    overlaps += trace.overlaps.events;
+    separation = trace.overlaps.min_separation;
+    first_overlap = trace.overlaps.first_t;
+    depth = trace.overlaps.max_depth;
   }
   state.counters["vehicle_updates"] = static_cast<double>(updates) / state.iterations();
   state.counters["graph_switches"] = static_cast<double>(switches) / state.iterations();
   state.counters["vehicle_updates_per_s"] = static_cast<double>(updates) / seconds;
+  state.counters["cone_list_rebuilds"] = static_cast<double>(rebuilds) / state.iterations();
+  state.counters["overlap_events"] = static_cast<double>(overlaps) / state.iterations();
+  state.counters["min_separation_m"] = separation;
+  state.counters["first_overlap_s"] = first_overlap;
+  state.counters["max_penetration_m"] = depth;
 }
-BENCHMARK(LaneLessScaleCase)->Iterations(1)->Unit(benchmark::kSecond)->UseRealTime();
+BENCHMARK(LaneLessScaleCase)
+    ->ArgNames({"threads", "skin_cm"})
+    ->Args({1, 0})
+    ->Args({1, 100})
+    ->Args({2, 0})
+    ->Args({2, 100})
+    ->Iterations(1)
+    ->Unit(benchmark::kSecond)
+    ->UseRealTime();
 
 }  // namespace
