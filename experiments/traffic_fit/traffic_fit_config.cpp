@@ -79,7 +79,7 @@ static void read_reader_options(const ConfigTable& data, fitting::TrajectoryForm
       if (key.name == "road_width_m" || !data.has(key.name)) continue;
       if (std::none_of(own.begin(), own.end(), [&](const auto& k) { return k.name == key.name; })) {
         std::vector<std::string> formats;
-        for (auto f : fitting::formats_with_option(key.name)) formats.push_back("\"" + fitting::to_string(f) + "\"");
+        for (auto f : fitting::formats_with_option(key.name)) formats.push_back(common::join({"", fitting::to_string(f), ""}, "\""));
         data.fail(key.name, "is for format = " + common::join(formats, " or ") + " only");
       }
     }

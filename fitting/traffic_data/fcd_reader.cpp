@@ -287,7 +287,7 @@ TrajectorySet parse_fcd(std::istream& in, const std::string& source, const FcdOp
       }
       in_tag = true;
       quote = 0;
-      tag.text = "<";
+      tag.text.assign(1, '<');  // (assigning the literal trips GCC 12's false -Wrestrict)
       tag.line = line_no;
       tag.column = lt + 1;
       pos = lt + 1;

@@ -141,7 +141,7 @@ TEST_F(HighdReader, MalformedInputNamesFileLineAndColumn) {
   EXPECT_PRED_FORMAT2(HasSubstr, error(write(kTracks, dir3)),
                       "01_tracksMeta.csv:2: column 'drivingDirection': 3 is not 1 (towards -x) or 2 (towards +x)");
   std::string marks = kRecording;
-  marks.replace(marks.find("12.59"), 5, "x");
+  marks.replace(marks.find("12.59"), 5, std::string(1, 'x'));
   EXPECT_PRED_FORMAT2(HasSubstr, error(write(kTracks, kMeta, marks)),
                       "01_recordingMeta.csv:2: column 'upperLaneMarkings': '8.51;x;16.43' is not two or more increasing numbers");
   std::string rate = kRecording;
