@@ -1,14 +1,12 @@
 #include "mast/experiments/sweep/sweep_runner.hpp"
 
 #include <algorithm>
-#include <atomic>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
 #include <iostream>
 #include <mutex>
 #include <sstream>
-#include <thread>
 #include <unistd.h>
 
 #include "mast/experiments/config/config_error.hpp"
@@ -16,6 +14,7 @@
 #include "mast/experiments/results/progress.hpp"
 #include "mast/experiments/results/provenance.hpp"
 #include "mast/experiments/runner/run_config.hpp"
+#include "mast/experiments/sweep/shared_work.hpp"
 #include "mast/experiments/sweep/toml_override.hpp"
 #include "mast/common/csv_table.hpp"
 
@@ -189,25 +188,14 @@ SweepOutcome run_sweep(const ExperimentKinds& kinds, const SweepSpec& spec, cons
   }
   comm.barrier();
 
-  std::vector<long> mine;  // cyclic share: point i belongs to rank i mod size
   SweepOutcome outcome;
   outcome.points = n;
-  for (long i = comm.rank(); i < n; i += comm.size()) {
-    if (paths_of(o.out, i).done()) ++outcome.skipped;
-    else mine.push_back(i);
-  }
+  const std::vector<long> mine = rank_share(n, comm, [&](long i) { return paths_of(o.out, i).done(); }, &outcome.skipped);
   Progress progress(std::cerr, o.progress && comm.rank() == 0 && stderr_is_terminal(), mine.size(), "sweep points");
-  std::atomic<std::size_t> next{0};
-  auto worker = [&] {
-    for (std::size_t k; (k = next++) < mine.size();) {
-      run_point(kinds, spec, points[static_cast<std::size_t>(mine[k])], mine[k], o);
-      progress.step_with_rate();
-    }
-  };
-  std::vector<std::thread> pool;
-  for (int t = 1; t < std::max(1, o.threads); ++t) pool.emplace_back(worker);
-  worker();
-  for (auto& t : pool) t.join();
+  run_on_threads(mine.size(), o.threads, [&](std::size_t k) {
+    run_point(kinds, spec, points[static_cast<std::size_t>(mine[k])], mine[k], o);
+    progress.step_with_rate();
+  });
   outcome.ran = static_cast<long>(mine.size());
   comm.barrier();
 

@@ -1,0 +1,25 @@
+#pragma once
+// How a distributed run shares its items (sweep points, the vehicles of a batch fit): item i
+// belongs to rank i mod size (cyclic, so that slow and fast items mix over the ranks), and a
+// rank's items that are not yet done run on a pool of threads, each taking the next item as it
+// finishes one. Results never depend on the split: every item is committed on its own and the
+// tables are gathered in item order afterwards.
+#include <cstddef>
+#include <functional>
+#include <vector>
+
+#include "mast/experiments/sweep/sweep_runner.hpp"
+
+namespace mast::experiments {
+
+/// This rank's share of items 0..n-1, without those for which `done(i)` is true (committed by
+/// an earlier, killed run). `skipped`, when given, counts the share's items that were done.
+std::vector<long> rank_share(long n, const SweepCommunicator& comm, const std::function<bool(long)>& done,
+                             long* skipped = nullptr);
+
+/// Calls work(k) for k = 0..count-1 on max(1, threads) threads (the calling one among them).
+/// The first exception thrown by a call stops the others from taking new items and is rethrown
+/// here once every thread has joined.
+void run_on_threads(std::size_t count, int threads, const std::function<void(std::size_t)>& work);
+
+}  // namespace mast::experiments
