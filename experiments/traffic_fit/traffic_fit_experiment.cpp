@@ -10,6 +10,7 @@
 #include <sstream>
 
 #include "mast/experiments/config/config_error.hpp"
+#include "mast/experiments/traffic_fit/follower_cases.hpp"
 #include "mast/experiments/traffic_fit/traffic_fit_config.hpp"
 #include "mast/experiments/traffic_fit/traffic_fit_kinds.hpp"
 #include "mast/experiments/results/progress.hpp"
@@ -31,63 +32,6 @@ nlohmann::json axis_json(const fitting::AxisErrors& a) {
 nlohmann::json errors_json(const fitting::PredictionErrors& p) {
   return {{"x", axis_json(p.x)}, {"y", axis_json(p.y)}, {"gap_rms_m", number_or_null(p.gap_rms)},
           {"gap_relative", number_or_null(p.gap_relative)}, {"gap_samples", p.gap_samples}};
-}
-
-// The modelled vehicles of a case as IDM followers: the leader is the vehicle with the largest
-// Y weight in the observed graph at each step (none: free road); its position is observed
-// (modelled) or replayed, shifted so that the gap uses one leader length per follower.
-std::vector<problems::FollowerCase> follower_cases(const IdentificationCase& c,
-                                                   const std::vector<int>& data_id) {
-  const auto K = c.steps();
-  std::vector<int> row_of(static_cast<std::size_t>(c.scene.size()), -1);
-  for (std::size_t r = 0; r < c.modelled.size(); ++r) row_of[static_cast<std::size_t>(c.modelled[r])] = static_cast<int>(r);
-  std::vector<const dynamics::traffic::UnmodelledTrack*> track(static_cast<std::size_t>(c.scene.size()), nullptr);
-  for (const auto& tr : c.tracks) track[static_cast<std::size_t>(tr.vehicle)] = &tr;
-  auto observed = [&](int id, int k) {  // y, vy of any vehicle at step k
-    dynamics::traffic::Vehicle v = c.scene.vehicles[static_cast<std::size_t>(id)];
-    const int r = row_of[static_cast<std::size_t>(id)];
-    const double t = k * c.step;
-    if (r >= 0) {
-      const int a = std::max(0, k - 1), b = std::min(K, k + 1);
-      v.y = c.observed_y(k, r);
-      v.vy = k == 0 ? v.vy : (c.observed_y(b, r) - c.observed_y(a, r)) / ((b - a) * c.step);
-    } else if (track[static_cast<std::size_t>(id)] != nullptr) {
-      dynamics::traffic::track_state(*track[static_cast<std::size_t>(id)], t, v);
-    } else {
-      v.y += v.vy * t;
-    }
-    return v;
-  };
-  std::vector<problems::FollowerCase> out;
-  for (std::size_t r = 0; r < c.modelled.size(); ++r) {
-    const int id = c.modelled[r];
-    problems::FollowerCase f;
-    f.name = c.name + " vehicle " + std::to_string(data_id[static_cast<std::size_t>(id)]);
-    f.length = c.scene.vehicles[static_cast<std::size_t>(id)].length;
-    f.leader_length = 0;
-    for (int k = 0; k <= K; ++k) {
-      const auto me = observed(id, k);
-      f.t.push_back(k * c.step);
-      f.y.push_back(me.y);
-      f.vy.push_back(me.vy);
-      const auto& ny = c.graphs[static_cast<std::size_t>(std::min(k, K - 1))].y[static_cast<std::size_t>(id)];
-      const dynamics::traffic::Influence* lead = nullptr;
-      for (const auto& e : ny)
-        if (e.from >= 0 && (lead == nullptr || e.weight > lead->weight)) lead = &e;
-      if (lead == nullptr) {
-        f.leader_y.push_back(std::nan(""));
-        f.leader_vy.push_back(std::nan(""));
-        continue;
-      }
-      const auto l = observed(lead->from, k);
-      if (f.leader_length == 0) f.leader_length = l.length;
-      f.leader_y.push_back(l.y - (l.length - f.leader_length) / 2);
-      f.leader_vy.push_back(l.vy);
-    }
-    if (f.leader_length == 0) f.leader_length = 4.5;
-    out.push_back(std::move(f));
-  }
-  return out;
 }
 
 struct WindowResult {
@@ -171,7 +115,7 @@ class TrafficFitExperiment : public Experiment {
     if (c_.idm) {
       std::vector<problems::FollowerCase> followers;
       for (const auto& w : calib)
-        for (auto& f : follower_cases(w.c, w.data_id)) followers.push_back(std::move(f));
+        for (auto& f : tf::follower_cases(w.c, w.data_id)) followers.push_back(std::move(f));
       fitting::IdmFitOptions io;
       io.solver = c_.solver;
       idm = fitting::calibrate_idm(followers, io);
@@ -203,7 +147,7 @@ class TrafficFitExperiment : public Experiment {
       r.model = fitting::prediction_errors(wc.c, r.prediction.x, r.prediction.y);
       r.cv = fitting::constant_velocity_errors(wc.c);
       if (c_.idm && idm_ok) {
-        const auto followers = follower_cases(wc.c, wc.data_id);
+        const auto followers = tf::follower_cases(wc.c, wc.data_id);
         std::vector<Eigen::VectorXd> ys;
         r.idm_y.resize(wc.c.steps() + 1, static_cast<Eigen::Index>(followers.size()));
         for (std::size_t f = 0; f < followers.size(); ++f) {
