@@ -99,6 +99,7 @@ TrafficFitConfig read_traffic_fit_config(const ConfigTable& root, const std::str
     throw InputError(e.what());
   }
   c.source = path.string();
+  c.data = set;
   record_data_file(path);  // its hash goes into provenance
 
   const auto cases = root.optional_table("cases");
@@ -137,9 +138,10 @@ TrafficFitConfig read_traffic_fit_config(const ConfigTable& root, const std::str
       }
     }
   };
-  windows("calibration", c.calibration, true);
+  windows("calibration", c.calibration, !root.has("batch"));
   windows("validation", c.validation, false);
 
+  c.cases = base;
   const ConfigTable fit = root.table("fit");
   c.setup.free = read_free_parameters(fit);
   const std::vector<std::string> known = solvers::least_squares_solver_names();

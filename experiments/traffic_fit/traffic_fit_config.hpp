@@ -38,11 +38,14 @@ struct TrafficFitConfig {
   std::uint64_t seed = 1;
   bool idm = true;
   nlohmann::json inputs_json;
+  fitting::TrajectorySet data;  // the recording as read (the batch cuts its own windows)
+  fitting::CaseOptions cases;   // [cases], without a window
 
   nlohmann::json inputs() const { return inputs_json; }
 };
 
-/// Reads the tables above; `data_override` (non-empty) replaces [data] file, relative to the
+/// Reads the tables above; with a [batch] table (the traffic_fit_batch kind, which chooses a
+/// window per vehicle) [[calibration]] is not required. `data_override` (non-empty) replaces [data] file, relative to the
 /// working directory, and `format_override` (non-empty) its format.
 TrafficFitConfig read_traffic_fit_config(const ConfigTable& root, const std::string& data_override,
                                          const std::string& format_override = {});
