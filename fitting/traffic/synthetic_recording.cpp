@@ -47,11 +47,14 @@ TrajectorySet synthetic_recording(const SyntheticRecordingOptions& o) {
     }
     tr::LaneLessOptions lo;
     lo.cones = o.cones;
+    lo.free_vehicles = tr::FreeVehicles::preferred_speed;  // as the fit's observed graphs
     lo.gains = g;
     lo.duration = static_cast<double>(K) * o.step;
     lo.step = o.step;
     lo.output_interval = o.step;
-    lo.leader_y0 = y_leader + o.cones.range_y + 1;  // beyond every cone, as the fit's cases put it
+    // The pseudo-leader beyond every cone for the whole run (the pair drives at most 18 m/s), as
+    // a case cut from the recording puts it: no follower ever weighs it.
+    lo.leader_y0 = y_leader + o.cones.range_y + 1 + 18 * lo.duration;
     const tr::LaneLessTrace trace = tr::simulate_lane_less(scene, {track}, lo);
     for (int i = 0; i < 2; ++i) {
       VehicleTrajectory v;
@@ -62,8 +65,10 @@ TrajectorySet synthetic_recording(const SyntheticRecordingOptions& o) {
       for (const auto& s : trace.samples) {
         const tr::Vehicle& sv = s.vehicles[static_cast<std::size_t>(i)];
         v.t.push_back(s.t);
-        v.x.push_back(sv.x + o.noise_x * nx(rng));
-        v.y.push_back(sv.y + o.noise_y * ny(rng));
+        const double ex = o.noise_x * nx(rng), ey = o.noise_y * ny(rng);  // drawn for both: one stream
+        const bool noisy = i == 1 || o.noisy_leaders;
+        v.x.push_back(sv.x + (noisy ? ex : 0));
+        v.y.push_back(sv.y + (noisy ? ey : 0));
         v.vx.push_back(sv.vx);
         v.vy.push_back(sv.vy);
       }

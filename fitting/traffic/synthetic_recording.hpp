@@ -5,8 +5,9 @@
 // lane_less_simulation.hpp) with the known parameters of its class, starting at its target
 // spacing g_y + k~ v0 behind the leader in the same lateral position. Pairs are `spacing`
 // metres apart along the road, farther than any cone reaches, so each follower sees only its
-// own leader, as in its simulation. Positions get independent Gaussian errors; the velocity
-// columns are the simulation's (a sensor's speeds), so the windows start from true velocities.
+// own leader, as in its simulation. Positions get independent Gaussian errors (the leaders'
+// optionally); the velocity columns are the simulation's (a sensor's speeds), so the windows
+// start from true velocities.
 #include <cstdint>
 #include <string>
 #include <vector>
@@ -33,6 +34,11 @@ struct SyntheticRecordingOptions {
   double lateral = 3.5;           // m, the pairs' lateral position
   dynamics::traffic::ConeOptions cones;  // as the fit's [cases] (range_y finite)
   double noise_x = 0.05, noise_y = 0.1;  // m, standard deviations of the position errors
+  // Leaders with the same errors. A case replays a leader from its positions, whose slope is its
+  // speed, so position errors e become speed errors of about sqrt(2) e / step in the follower's
+  // relative-speed term: errors in the variables, which bias the estimates (14 times the
+  // position error at 0.1 s). false records the leaders exactly, for recovery tests.
+  bool noisy_leaders = true;
   std::uint64_t seed = 1;
 };
 
