@@ -44,19 +44,20 @@ def main():
         if not names:
             continue
         r, c = grid(len(names))
-        fig, axes = plt.subplots(r, c, figsize=(4.5 * c, 3.6 * r), squeeze=False)
+        fig, axes = plt.subplots(r, c, figsize=(4.5 * c, 4.2 * r), squeeze=False)
         for k, name in enumerate(names):
             boxes(axes[k // c][k % c], t, rows_of, name, f"{what}: {name}")
         for k in range(len(names), r * c):
             axes[k // c][k % c].axis("off")
         fig.suptitle(f"{what} estimates by class (solved fits)", fontsize=10)
+        fig.tight_layout(rect=(0, 0, 1, 0.95))
         save(fig, folder, file)
 
     errors = [c for c in columns if c.endswith("_y_rms_m") and (c.startswith("cal_") or c.startswith("val_")
                                                                 or c.startswith("pop_"))]
     if errors:
         r, c = grid(len(errors))
-        fig, axes = plt.subplots(r, c, figsize=(4.5 * c, 3.6 * r), squeeze=False)
+        fig, axes = plt.subplots(r, c, figsize=(4.5 * c, 4.2 * r), squeeze=False)
         for k, name in enumerate(errors):
             boxes(axes[k // c][k % c], t, rows_of, name, name.replace("_", " "))
             axes[k // c][k % c].set_ylabel("RMS error along Y (m)", fontsize=8)
@@ -64,6 +65,7 @@ def main():
             axes[k // c][k % c].axis("off")
         fig.suptitle("errors by class: cal = calibration window, val = validation window, "
                      "pop = held-out vehicles with the fitting set's median parameters", fontsize=9)
+        fig.tight_layout(rect=(0, 0, 1, 0.97))
         save(fig, folder, "errors.png")
 
 
