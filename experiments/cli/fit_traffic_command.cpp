@@ -97,6 +97,9 @@ int run_all_vehicles(const FitTrafficArgs& args) {
 int run_fit_traffic_command(const FitTrafficArgs& args) {
   if (args.all_vehicles) return run_all_vehicles(args);
   if (args.data.empty()) throw InputError("mast fit traffic: --data FILE is required (or --all-vehicles)");
+  if (!args.out.empty() || args.threads != 1 || args.no_plot || args.no_progress || args.figure_formats != "png")
+    throw InputError("mast fit traffic: --out, --threads, --no-plot, --no-progress and --figure-formats are for "
+                     "--all-vehicles (one window's fit writes nothing)");
   nlohmann::json inputs;
   DataFileLog data_files;  // the trajectory file the config (or --data) names
   const ExperimentResult r = run_traffic_fit(args.config, args.data, args.format, &inputs, args.solver);

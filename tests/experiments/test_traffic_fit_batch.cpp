@@ -325,6 +325,10 @@ TEST(TrafficFitBatch, BadConfigsNameTheKeyAndTheLimit) {
   EXPECT_EQ(no_out.code, 2);
   EXPECT_NE(no_out.out.find("--out"), std::string::npos) << no_out.out;
   const fs::path single = fs::path(MAST_SOURCE_DIR) / "experiments" / "traffic_fit" / "fcdata_follower.toml";
+  const auto stray = run_mast("fit traffic --config " + single.string() + " --data " + (d / "recording.csv").string() +
+                              " --out " + (d / "out").string());
+  EXPECT_EQ(stray.code, 2);
+  EXPECT_NE(stray.out.find("are for --all-vehicles"), std::string::npos) << stray.out;
   const auto wrong_kind = run_mast(batch(single, d / "out"));
   EXPECT_EQ(wrong_kind.code, 2);
   EXPECT_NE(wrong_kind.out.find("traffic_fit_batch"), std::string::npos) << wrong_kind.out;
