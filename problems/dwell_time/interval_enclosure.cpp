@@ -2,7 +2,6 @@
 
 #include "mast/problems/dwell_time/multiprecision_exp.hpp"
 
-#include <Eigen/Core>
 #include <boost/numeric/interval.hpp>
 #include <cmath>
 #include <limits>

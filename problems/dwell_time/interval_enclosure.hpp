@@ -3,10 +3,11 @@
 // are made of: exp(A T), its lift exp(A T)^{[N]}, the extended matrix A#, and the left-hand sides
 // of the flow and jump inequalities. Each enclosure is a pair of double matrices lower <= upper
 // such that the exact matrix (of the exact data, with the exact weights sqrt(c_a) of the power
-// vector) lies between them. The arithmetic behind them is interval arithmetic whose every
-// operation rounds to nearest and then steps outward by one unit in the last place on the side
-// where an error-free transformation shows the exact result to lie (interval_enclosure.cpp), so
-// the enclosures hold whatever the compiler's floating-point flags and the rounding mode.
+// vector) lies between them. exp(A T) is enclosed in 128-bit MPFI intervals
+// (multiprecision_exp.hpp); everything else in double interval arithmetic whose every operation
+// rounds to nearest and then steps outward by one unit in the last place on the side where an
+// error-free transformation shows the exact result to lie (interval_enclosure.cpp), so the
+// enclosures hold whatever the compiler's floating-point flags and the rounding mode.
 #include <Eigen/Core>
 
 #include "mast/problems/dwell_time/power_vector.hpp"
