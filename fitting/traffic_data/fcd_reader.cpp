@@ -126,6 +126,7 @@ void check_options(const FcdOptions& o, const std::string& source) {
   positive(o.default_length, "default_length");
   positive(o.default_width, "default_width");
   for (const auto& [type, length] : o.type_lengths) positive(length, ("length of type '" + type + "'").c_str());
+  for (const auto& [type, width] : o.type_widths) positive(width, ("width of type '" + type + "'").c_str());
   if (!std::isfinite(o.road_width) || o.road_width < 0)
     throw std::invalid_argument(source + ": FCD option road_width = " + shortest(o.road_width) + " m must be finite and >= 0");
   if (!std::isfinite(o.margin) || o.margin < 0)
@@ -305,7 +306,7 @@ TrajectorySet parse_fcd(std::istream& in, const std::string& source, const FcdOp
   // Centres and velocities in the network frame.
   std::vector<std::string> types;
   std::vector<int> cls(vehicles.size());
-  std::vector<double> length(vehicles.size());
+  std::vector<double> length(vehicles.size()), width(vehicles.size());
   std::vector<std::vector<double>> cx(vehicles.size()), cy(vehicles.size()), ux(vehicles.size()), uy(vehicles.size());
   std::vector<double> all_x, all_y;
   double mx = 0, my = 0;
@@ -317,6 +318,8 @@ TrajectorySet parse_fcd(std::istream& in, const std::string& source, const FcdOp
     if (it == types.end()) types.push_back(v.type);
     const auto tl = options.type_lengths.find(v.type);
     length[k] = tl != options.type_lengths.end() ? tl->second : options.default_length;
+    const auto tw = options.type_widths.find(v.type);
+    width[k] = tw != options.type_widths.end() ? tw->second : options.default_width;
     if (v.samples.size() < 2) continue;
     ++kept;
     for (const Sample& s : v.samples) {
@@ -342,7 +345,7 @@ TrajectorySet parse_fcd(std::istream& in, const std::string& source, const FcdOp
                               : principal_road_axis(all_x, all_y, mx, my);
   FootprintExtent extent;
   for (std::size_t k = 0; k < vehicles.size(); ++k)
-    for (std::size_t i = 0; i < cx[k].size(); ++i) extent.add(axis, cx[k][i], cy[k][i], options.default_width / 2);
+    for (std::size_t i = 0; i < cx[k].size(); ++i) extent.add(axis, cx[k][i], cy[k][i], width[k] / 2);
   const double y0 = given ? 0.0 : extent.along_min;
   const double left_edge = given ? 0.0 : extent.left + options.margin;
 
@@ -358,7 +361,7 @@ TrajectorySet parse_fcd(std::istream& in, const std::string& source, const FcdOp
     VehicleTrajectory out;
     out.id = static_cast<int>(k);
     out.length = length[k];
-    out.width = options.default_width;
+    out.width = width[k];
     out.vehicle_class = cls[k];
     for (std::size_t i = 0; i < cx[k].size(); ++i) {
       const Sample& s = vehicles[k].samples[i];

@@ -9,7 +9,8 @@
 //   - vehicle ids are text: they become 0, 1, ... in order of first appearance, and
 //     set.names[id] keeps the text;
 //   - the centre is front - length/2 h, with length the option's per-type length, else the
-//     default length (5 m, SUMO's default vType); width the default width (1.8 m);
+//     default length (5 m, SUMO's default vType); width the per-type width, else the default
+//     width (1.8 m);
 //   - velocity = speed h, projected like the positions;
 //   - road frame: with road_origin and road_direction, the origin is a point of the road's
 //     LEFT edge and the direction the direction of travel: y = (c - o).e, x = -(c - o).n (n the
@@ -35,6 +36,7 @@ struct FcdOptions {
   double default_length = 5.0;         // m, > 0: vehicles of types not in type_lengths
   double default_width = 1.8;          // m, > 0
   std::map<std::string, double> type_lengths;  // m, > 0, per vType id
+  std::map<std::string, double> type_widths;   // m, > 0, per vType id (FCD has no width)
   double road_width = 0;               // m; 0: from the footprints
   double margin = 0.5;                 // m, >= 0: added outside the footprints
 };

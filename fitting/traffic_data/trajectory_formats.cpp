@@ -1,6 +1,8 @@
 #include "mast/fitting/traffic_data/trajectory_formats.hpp"
 
 #include <algorithm>
+#include <cctype>
+#include <map>
 #include <cmath>
 #include <limits>
 #include <stdexcept>
@@ -36,6 +38,7 @@ const std::vector<std::vector<ReaderOptionKey>>& all_keys() {
        {"vehicle_length_m", K::number, "m, > 0, default 5 (SUMO's default vType): front bumper to centre is half of it"},
        {"vehicle_width_m", K::number, "m, > 0, default 1.8"},
        {"vehicle_type_lengths_m", K::texts, "[\"TYPE=LENGTH\", ...]: lengths (m, > 0) of vType ids"},
+       {"vehicle_type_widths_m", K::texts, "[\"TYPE=WIDTH\", ...]: widths (m, > 0) of vType ids"},
        {"road_width_m", K::number, "m, >= 0, default 0 (from the footprints)"},
        {"margin_m", K::number, "m, >= 0, default 0.5: added outside the footprints"}},
   };
@@ -84,6 +87,25 @@ std::vector<double> pair(const ReaderOptionValue& v, const char* unit) {
   if (p.size() != 2 || !std::isfinite(p[0]) || !std::isfinite(p[1]))
     throw std::invalid_argument("must be two finite numbers [x, y] (" + std::string(unit) + ")");
   return p;
+}
+
+// ["car=4.5", "moto=2"]: a positive size in metres per vType id; `what` names it ("length").
+std::map<std::string, double> per_type(const ReaderOptionValue& v, const std::string& what) {
+  std::map<std::string, double> out;
+  for (const std::string& item : as_texts(v)) {
+    const std::size_t eq = item.rfind('=');
+    double size = 0;
+    const std::string type(common::trim(std::string_view(item).substr(0, eq == std::string::npos ? 0 : eq)));
+    if (eq == std::string::npos || type.empty() ||
+        !common::parse_number(common::trim(std::string_view(item).substr(eq + 1)), size) || !std::isfinite(size) ||
+        !(size > 0)) {
+      std::string upper = what;
+      for (char& ch : upper) ch = static_cast<char>(std::toupper(static_cast<unsigned char>(ch)));
+      throw std::invalid_argument("'" + item + "' is not TYPE=" + upper + " with a " + what + " > 0 (m)");
+    }
+    if (!out.emplace(type, size).second) throw std::invalid_argument("type '" + type + "' is given twice");
+  }
+  return out;
 }
 
 }  // namespace
@@ -161,22 +183,8 @@ void set_reader_option(TrajectoryReaderOptions& o, TrajectoryFormat format, cons
       if (key == "vehicle_width_m") return void(o.fcd.default_width = positive(v, "m"));
       if (key == "road_width_m") return void(o.fcd.road_width = non_negative(v, "m"));
       if (key == "margin_m") return void(o.fcd.margin = non_negative(v, "m"));
-      if (key == "vehicle_type_lengths_m") {
-        o.fcd.type_lengths.clear();
-        for (const std::string& item : as_texts(v)) {
-          const std::size_t eq = item.rfind('=');
-          double length = 0;
-          const std::string type(common::trim(std::string_view(item).substr(0, eq == std::string::npos ? 0 : eq)));
-          if (eq == std::string::npos || type.empty() ||
-              !common::parse_number(common::trim(std::string_view(item).substr(eq + 1)), length) ||
-              !std::isfinite(length) || !(length > 0)) {
-            throw std::invalid_argument("'" + item + "' is not TYPE=LENGTH with a length > 0 (m)");
-          }
-          if (!o.fcd.type_lengths.emplace(type, length).second)
-            throw std::invalid_argument("type '" + type + "' is given twice");
-        }
-        return;
-      }
+      if (key == "vehicle_type_lengths_m") return void(o.fcd.type_lengths = per_type(v, "length"));
+      if (key == "vehicle_type_widths_m") return void(o.fcd.type_widths = per_type(v, "width"));
       break;
   }
   throw std::invalid_argument("'" + key + "' is not an option of the " + to_string(format) + " format (options: " +

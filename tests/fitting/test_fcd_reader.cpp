@@ -88,6 +88,13 @@ TEST(FcdReader, GivenAxisFrontToCentreNamesAndTypes) {
   const auto back = mf::parse_trajectories(mf::to_table(set).to_csv(), "back.csv");
   EXPECT_EQ(back.vehicles[1].y, truck.y);
   EXPECT_EQ(back.vehicles[1].vx, truck.vx);
+
+  // A per-type width replaces the default for that type only, and widens the road with it.
+  o.type_widths = {{"truck", 2.5}};
+  const auto wide = parse(eastwards(), o);
+  EXPECT_EQ(wide.vehicle(1).width, 2.5);
+  EXPECT_EQ(wide.vehicle(0).width, 1.8);
+  EXPECT_NEAR(wide.road_width, (52.0 - 46.8) + 2.5 / 2 + 0.5, 1e-12);
 }
 
 TEST(FcdReader, HeadingIsClockwiseFromNorth) {

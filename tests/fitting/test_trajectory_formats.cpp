@@ -44,6 +44,8 @@ TEST(TrajectoryFormats, OptionsAreSetWithTheirLimits) {
   EXPECT_EQ(err(F::ngsim, "frame_rate_hz", 0.0), "must be finite and > 0 (Hz)");
   EXPECT_EQ(err(F::ngsim, "vehicle_classes", std::vector<double>{1.5}), "1.5 is not an integer >= 0");
   EXPECT_EQ(err(F::fcd, "vehicle_type_lengths_m", std::vector<std::string>{"truck"}), "'truck' is not TYPE=LENGTH with a length > 0 (m)");
+  EXPECT_EQ(err(F::fcd, "vehicle_type_widths_m", std::vector<std::string>{"moto=0"}), "'moto=0' is not TYPE=WIDTH with a width > 0 (m)");
+  EXPECT_EQ(err(F::fcd, "vehicle_type_widths_m", std::vector<std::string>{"a=1", "a=2"}), "type 'a' is given twice");
   EXPECT_EQ(err(F::fcd, "road_direction", std::vector<double>{0, 0}), "must have a length > 0");
   EXPECT_EQ(err(F::songdo, "fps_hz", std::string("fast")), "must be a number");
   EXPECT_PRED_FORMAT2(HasSubstr, err(F::csv, "lanes", 3.0), "'lanes' is not an option of the csv format (options: none)");
