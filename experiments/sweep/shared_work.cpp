@@ -4,18 +4,31 @@
 #include <atomic>
 #include <exception>
 #include <mutex>
+#include <numeric>
 #include <thread>
+
+#include "mast/common/splitmix.hpp"
 
 namespace mast::experiments {
 
 std::vector<long> rank_share(long n, const SweepCommunicator& comm, const std::function<bool(long)>& done,
                              long* skipped) {
+  std::vector<long> order(static_cast<std::size_t>(std::max(0L, n)));
+  std::iota(order.begin(), order.end(), 0L);
+  if (comm.size() > 1) {
+    std::sort(order.begin(), order.end(), [](long a, long b) {
+      const auto ha = common::splitmix64(static_cast<std::uint64_t>(a)), hb = common::splitmix64(static_cast<std::uint64_t>(b));
+      return ha != hb ? ha < hb : a < b;
+    });
+  }
   std::vector<long> mine;
   long before = 0;
-  for (long i = comm.rank(); i < n; i += comm.size()) {
+  for (std::size_t j = static_cast<std::size_t>(comm.rank()); j < order.size(); j += static_cast<std::size_t>(comm.size())) {
+    const long i = order[j];
     if (done(i)) ++before;
     else mine.push_back(i);
   }
+  std::sort(mine.begin(), mine.end());
   if (skipped != nullptr) *skipped = before;
   return mine;
 }

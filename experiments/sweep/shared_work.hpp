@@ -1,6 +1,9 @@
 #pragma once
-// How a distributed run shares its items (sweep points, the vehicles of a batch fit): item i
-// belongs to rank i mod size (cyclic, so that slow and fast items mix over the ranks), and a
+// How a distributed run shares its items (sweep points, the vehicles of a batch fit): the items,
+// put in a fixed pseudo-random order (by the splitmix64 finaliser of i), are dealt to the ranks
+// in turn, so every rank gets n / size of them (give or take one) and a pattern in the item
+// order does not land on one rank (a batch's leaders and followers alternate: dealt in id
+// order, one of two ranks got every follower and all the fitting); and a
 // rank's items that are not yet done run on a pool of threads, each taking the next item as it
 // finishes one. Results never depend on the split: every item is committed on its own and the
 // tables are gathered in item order afterwards.
@@ -12,7 +15,7 @@
 
 namespace mast::experiments {
 
-/// This rank's share of items 0..n-1, without those for which `done(i)` is true (committed by
+/// This rank's share of items 0..n-1 (ascending), without those for which `done(i)` is true (committed by
 /// an earlier, killed run). `skipped`, when given, counts the share's items that were done.
 std::vector<long> rank_share(long n, const SweepCommunicator& comm, const std::function<bool(long)>& done,
                              long* skipped = nullptr);

@@ -5,16 +5,14 @@
 // vehicles.
 #include <cstdint>
 
+#include "mast/common/splitmix.hpp"
+
 namespace mast::fitting {
 
 /// The splitmix64 finaliser (Steele, Lea and Flood) of seed and id: fixed 64-bit integer
 /// arithmetic, so the same on every machine.
 inline std::uint64_t vehicle_seed(std::uint64_t seed, int id) {
-  std::uint64_t z = seed ^ (static_cast<std::uint64_t>(static_cast<std::uint32_t>(id)) * 0x9E3779B97F4A7C15ULL);
-  z += 0x9E3779B97F4A7C15ULL;
-  z = (z ^ (z >> 30)) * 0xBF58476D1CE4E5B9ULL;
-  z = (z ^ (z >> 27)) * 0x94D049BB133111EBULL;
-  return z ^ (z >> 31);
+  return common::splitmix64(seed ^ (static_cast<std::uint64_t>(static_cast<std::uint32_t>(id)) * 0x9E3779B97F4A7C15ULL));
 }
 
 /// Is vehicle `id` held out for validation? A uniform u in [0, 1) from vehicle_seed(seed, id)

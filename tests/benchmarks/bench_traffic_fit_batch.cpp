@@ -3,7 +3,8 @@
 // `mast fit traffic --all-vehicles` runs it (the followers fitted: lane-less model and IDM; the
 // leaders skipped for having no leader), on 1 and then 2 threads in the same process; the
 // counters are the fits per second and their ratio to 1 thread. The two passes must give the
-// same records.
+// same records. MAST_BENCH_KEEP_RECORDING=DIR keeps the recording and its batch config in DIR,
+// for scripts/bench/batch_fit_ranks.sh, which times the command line on threads and ranks.
 #include <benchmark/benchmark.h>
 #include <unistd.h>
 
@@ -33,7 +34,8 @@ tf::BatchConfig thousand_pairs() {
   g.k_y = 0.3, g.b_y = 0.9, g.g_y = 8, g.k_tilde = 1.0, g.k_x = 0.6, g.b_x = 1.4, g.m = 0, g.v_y0 = 10, g.vx_smoothing = 0.05;
   o.classes = {car};
   o.cones.range_y = 100;
-  const fs::path d = fs::temp_directory_path() / ("mast_bench_batch_" + std::to_string(::getpid()));
+  const char* keep = std::getenv("MAST_BENCH_KEEP_RECORDING");
+  const fs::path d = keep ? fs::path(keep) : fs::temp_directory_path() / ("mast_bench_batch_" + std::to_string(::getpid()));
   fs::create_directories(d);
   std::ofstream(d / "recording.csv") << mast::fitting::to_table(mast::fitting::synthetic_recording(o)).to_csv();
   const std::string text = R"([data]
@@ -58,7 +60,8 @@ m_per_s = 0.0
 )";
   const auto root = mast::experiments::ConfigTable::parse(text, (d / "batch.toml").string());
   tf::BatchConfig c = tf::read_batch_config(root);
-  fs::remove_all(d);
+  if (keep) std::ofstream(d / "batch.toml") << "[experiment]\nkind = \"traffic_fit_batch\"\n" << text;
+  else fs::remove_all(d);
   return c;
 }
 
