@@ -25,6 +25,8 @@ packages=(
                            # leg's compiler; the runtimes (ASan, UBSan, libFuzzer) are only
                            # recommended by clang, so they are named here
   libopenmpi-dev openmpi-bin   # Open MPI: `mpirun -n K mast sweep` spreads a sweep over ranks and machines
+  sumo                     # SUMO 1.15 (sumo, netconvert): the traffic_fit_sumo experiment fits its sublane
+                           # trajectories, and the scale case is timed against it
 )
 SUDO=""
 if [ "$(id -u)" -ne 0 ]; then SUDO="sudo"; fi

@@ -18,7 +18,7 @@ const ExperimentKinds& shipped_experiment_kinds() {
       consensus_pair_kind(), consensus_formation_kind(), consensus_sampling_kind(), quadrotor_approximation_kind(),
       k_theta_identification_kind(), k_theta_tuning_kind(),
       quadrotor_sampling_limit_kind(), consensus_exchange_rate_kind(), consensus_static_graphs_kind(),
-      consensus_range_switching_kind(), traffic_lane_less_kind(), traffic_fit_kind(), traffic_fit_batch_kind(),
+      consensus_range_switching_kind(), traffic_lane_less_kind(), traffic_fit_kind(), traffic_fit_batch_kind(), traffic_fit_sumo_kind(),
       traffic_identifiability_kind(), protocol_setup_kind(), protocol_timeline_kind(),
       protocol_efficiency_kind(), protocol_link_break_kind(), protocol_complete_loss_kind(),
       protocol_tdma_vs_csma_kind(), protocol_consensus_kind()};

@@ -22,15 +22,30 @@ std::string BatchConfig::class_name(int vehicle_class) const {
   return std::to_string(vehicle_class);
 }
 
-BatchConfig read_batch_config(const ConfigTable& root, const std::string& data_override,
-                              const std::string& format_override) {
+void BatchConfig::use_data(fitting::TrajectorySet data, const std::string& source) {
+  fit.data = std::move(data);
+  fit.source = source;
+  if (!class_names_given) class_names = fit.data.class_names;
+  y_range.clear();
+  for (const auto& v : fit.data.vehicles) {
+    const auto [lo, hi] = std::minmax_element(v.y.begin(), v.y.end());
+    y_range.emplace_back(*lo, *hi);
+  }
+  inputs_json["data"]["file"] = source;
+  inputs_json["data"]["vehicles"] = fit.data.vehicles.size();
+  inputs_json["batch"]["class_names"] = class_names;
+}
+
+namespace {
+
+BatchConfig read_batch_tables(const ConfigTable& root, TrafficFitConfig fit_config) {
   for (const char* windows : {"calibration", "validation"})
     if (root.has(windows))
       root.fail(windows, "is not used by the batch, which cuts a window from every vehicle ([batch] "
                          "calibration_s, validation_s, part): remove the [[" + std::string(windows) + "]] tables");
   const ConfigTable batch = root.table("batch");
   BatchConfig c;
-  c.fit = read_traffic_fit_config(root, data_override, format_override);
+  c.fit = std::move(fit_config);
   const ConfigTable fit = root.table("fit");
   if (fit.has("compare_solver") && !c.fit.compare_solver.empty())
     fit.fail("compare_solver", "is not used by the batch (one solver per vehicle): remove it or set it to \"\"");
@@ -58,15 +73,12 @@ BatchConfig read_batch_config(const ConfigTable& root, const std::string& data_o
       c.vehicles.push_back(id);
     }
   }
-  c.class_names = batch.has("class_names") ? batch.strings("class_names", 1) : c.fit.data.class_names;
+  c.class_names_given = batch.has("class_names");
+  c.class_names = c.class_names_given ? batch.strings("class_names", 1) : c.fit.data.class_names;
   c.holdout_fraction = batch.number_or("holdout_fraction", 0.3, Range{0.0, 1.0, true, false});
   c.holdout_seed = static_cast<std::uint64_t>(batch.integer_or("holdout_seed", 1, Range::non_negative()));
   c.threads = static_cast<int>(batch.integer_or("threads", 1, Range::between(1, 1024)));
 
-  for (const auto& v : c.fit.data.vehicles) {
-    const auto [lo, hi] = std::minmax_element(v.y.begin(), v.y.end());
-    c.y_range.emplace_back(*lo, *hi);
-  }
   c.inputs_json = c.fit.inputs();
   c.inputs_json.erase("calibration");
   c.inputs_json.erase("validation");
@@ -76,7 +88,22 @@ BatchConfig read_batch_config(const ConfigTable& root, const std::string& data_o
                             {"min_leader_fraction", c.min_leader_fraction}, {"vehicles", c.vehicles},
                             {"class_names", c.class_names}, {"holdout_fraction", c.holdout_fraction},
                             {"holdout_seed", c.holdout_seed}};
+  c.use_data(std::move(c.fit.data), c.fit.source);
   return c;
+}
+
+}  // namespace
+
+BatchConfig read_batch_config(const ConfigTable& root, const std::string& data_override,
+                              const std::string& format_override) {
+  return read_batch_tables(root, read_traffic_fit_config(root, data_override, format_override));
+}
+
+BatchConfig read_batch_config_without_data(const ConfigTable& root, const std::string& format) {
+  if (const auto batch = root.optional_table("batch"); batch && batch->has("vehicles"))
+    batch->fail("vehicles", "cannot name vehicles of a recording that is made when the run starts: remove it "
+                            "(every vehicle is tried)");
+  return read_batch_tables(root, read_traffic_fit_config(root, fitting::TrajectorySet{}, "", format));
 }
 
 }  // namespace mast::experiments::traffic_fit

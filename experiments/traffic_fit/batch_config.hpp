@@ -31,6 +31,7 @@ struct BatchConfig {
   double min_leader_fraction = 0.9;
   std::vector<int> vehicles;             // empty: every vehicle
   std::vector<std::string> class_names;  // by integer class
+  bool class_names_given = false;        // by [batch] class_names, else the data's
   double holdout_fraction = 0.3;
   std::uint64_t holdout_seed = 1;
   int threads = 1;
@@ -40,6 +41,9 @@ struct BatchConfig {
 
   /// The vehicles to try, in ascending id, with their windows or the reason they are skipped.
   std::vector<fitting::VehicleWindow> plan() const;
+  /// Puts `data` (read from `source`) in place of the recording: the neighbour sieve, the class
+  /// names when [batch] gave none, and the inputs follow it.
+  void use_data(fitting::TrajectorySet data, const std::string& source);
   /// The text name of an integer class.
   std::string class_name(int vehicle_class) const;
 };
@@ -49,5 +53,8 @@ struct BatchConfig {
 /// data is an error.
 BatchConfig read_batch_config(const ConfigTable& root, const std::string& data_override = {},
                               const std::string& format_override = {});
+/// The same for a kind that makes its recording when it runs (traffic_fit_sumo): no [data]
+/// table, no [batch] vehicles; use_data brings the recording, read in `format`.
+BatchConfig read_batch_config_without_data(const ConfigTable& root, const std::string& format);
 
 }  // namespace mast::experiments::traffic_fit

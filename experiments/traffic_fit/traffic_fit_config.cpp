@@ -102,21 +102,28 @@ static void read_reader_options(const ConfigTable& data, fitting::TrajectoryForm
   }
 }
 
+namespace {
+
+// Every table but [data], for a recording already read.
+TrafficFitConfig read_with_data(const ConfigTable& root, fitting::TrajectorySet set, std::string source,
+                                std::string format, double road_width);
+
+}  // namespace
+
 TrafficFitConfig read_traffic_fit_config(const ConfigTable& root, const std::string& data_override,
                                          const std::string& format_override) {
-  TrafficFitConfig c;
   const ConfigTable data = root.table("data");
   std::string file = data.string("file");
-  c.format = data.choice("format", fitting::trajectory_format_names());
+  std::string format_name = data.choice("format", fitting::trajectory_format_names());
   if (!format_override.empty()) {
     try {
       fitting::trajectory_format_from_name(format_override);
     } catch (const std::invalid_argument& e) {
       throw InputError("--format " + format_override + ": " + e.what());
     }
-    c.format = format_override;
+    format_name = format_override;
   }
-  const fitting::TrajectoryFormat format = fitting::trajectory_format_from_name(c.format);
+  const fitting::TrajectoryFormat format = fitting::trajectory_format_from_name(format_name);
   std::filesystem::path path = std::filesystem::path(root.source_name()).parent_path() / file;
   if (!data_override.empty()) path = data_override;
   const double road_width = data.number_or("road_width_m", 0.0, Range::non_negative());
@@ -128,9 +135,24 @@ TrafficFitConfig read_traffic_fit_config(const ConfigTable& root, const std::str
   } catch (const std::invalid_argument& e) {
     throw InputError(e.what());
   }
-  c.source = path.string();
-  c.data = set;
   record_data_file(path);  // its hash goes into provenance
+  return read_with_data(root, std::move(set), path.string(), format_name, road_width);
+}
+
+TrafficFitConfig read_traffic_fit_config(const ConfigTable& root, fitting::TrajectorySet data,
+                                         const std::string& source, const std::string& format) {
+  if (root.has("data")) root.fail("data", "is not read: this kind makes its own recording");
+  return read_with_data(root, std::move(data), source, format, 0.0);
+}
+
+namespace {
+
+TrafficFitConfig read_with_data(const ConfigTable& root, fitting::TrajectorySet set, std::string source,
+                                std::string format, double road_width) {
+  TrafficFitConfig c;
+  c.format = std::move(format);
+  c.source = std::move(source);
+  c.data = set;
 
   const auto cases = root.optional_table("cases");
   fitting::CaseOptions base;
@@ -211,5 +233,7 @@ TrafficFitConfig read_traffic_fit_config(const ConfigTable& root, const std::str
     in["start"][problems::kTrafficParameterNames[static_cast<std::size_t>(i)]] = v(i);
   return c;
 }
+
+}  // namespace
 
 }  // namespace mast::experiments::traffic_fit

@@ -55,6 +55,12 @@ struct TrafficFitConfig {
 TrafficFitConfig read_traffic_fit_config(const ConfigTable& root, const std::string& data_override,
                                          const std::string& format_override = {});
 
+/// The same for a kind that makes its own recording (traffic_fit_sumo): `data`, read from
+/// `source` in `format`, stands for the [data] table, which must be absent; the road width is the
+/// data's.
+TrafficFitConfig read_traffic_fit_config(const ConfigTable& root, fitting::TrajectorySet data,
+                                         const std::string& source, const std::string& format);
+
 /// [start] into values, the defaults above where a key (or the table) is missing (shared with
 /// the identifiability study).
 problems::TrafficParameterValues read_parameter_values(const std::optional<ConfigTable>& t);

@@ -6,6 +6,8 @@
 //                            (8.4)-(8.7), per-vehicle tables like Tables 8.2-8.3
 //   traffic_fit_batch        every eligible vehicle of a recording fitted on its own (model,
 //                            IDM, constant velocity), distributions by class, held-out vehicles
+//   traffic_fit_sumo         SUMO's sublane model on a configured scene, its trajectories
+//                            identified vehicle by vehicle as traffic_fit_batch does it
 //   traffic_identifiability  synthetic data from known parameters with the thesis's camera
 //                            noise, many seeds: coverage of the 2-sigma intervals and bias
 #include <filesystem>
@@ -19,6 +21,7 @@ namespace mast::experiments {
 ExperimentKind traffic_fit_kind();
 ExperimentKind traffic_identifiability_kind();
 ExperimentKind traffic_fit_batch_kind();
+ExperimentKind traffic_fit_sumo_kind();
 
 /// `mast fit traffic`: the traffic_fit config at `config` with its [data] file replaced by
 /// `data` (empty keeps the config's), read as `format` (empty: the config's). Returns the run's result
