@@ -5,13 +5,18 @@
 #include <cmath>
 #include <sstream>
 #include <stdexcept>
+#include <utility>
 #include "mast/common/assert.hpp"
+#include "mast/common/chunk_pool.hpp"
 
 namespace mast::dynamics::traffic {
 
 namespace {
 
 using Lists = std::vector<std::vector<int>>;
+
+// Vehicles per chunk below which a loop stays on one thread (as in lane_less_simulation.cpp).
+constexpr int kMinVehiclesPerChunk = 256;
 
 struct Layering {
   std::vector<int> layer;  // per vehicle
@@ -100,13 +105,53 @@ void by_source(std::vector<Influence>& list) {
   }
 }
 
+/// Longest-path layers by a depth-first search with memory, without a topological order: the
+/// same layers as longest_path_layers (they are unique), for the lateral graphs, whose sorting
+/// key (a position across the road) reorders at every step, so the sort would cost
+/// O(n log n) each time. A path across the road has a bounded number of vehicles, so the
+/// explicit stack stays short. False on a cycle (the caller then lets longest_path_layers
+/// report it).
+bool layers_by_search(const Lists& in, std::vector<int>& layer, std::vector<std::pair<int, std::size_t>>& stack) {
+  const int n = static_cast<int>(in.size());
+  constexpr int kOpen = -2;  // on the stack
+  layer.assign(static_cast<std::size_t>(n), -1);
+  for (int root = 0; root < n; ++root) {
+    if (layer[static_cast<std::size_t>(root)] >= 0) continue;
+    stack.clear();
+    stack.emplace_back(root, 0);
+    layer[static_cast<std::size_t>(root)] = kOpen;
+    while (!stack.empty()) {
+      auto& [i, next] = stack.back();
+      const auto& seen = in[static_cast<std::size_t>(i)];
+      if (next < seen.size()) {
+        const int j = seen[next++];
+        const int lj = layer[static_cast<std::size_t>(j)];
+        if (lj == kOpen) return false;
+        if (lj < 0) {
+          layer[static_cast<std::size_t>(j)] = kOpen;
+          stack.emplace_back(j, 0);
+        }
+        continue;
+      }
+      int best = 0;
+      for (int j : seen) best = std::max(best, layer[static_cast<std::size_t>(j)]);
+      layer[static_cast<std::size_t>(i)] = best + 1;
+      stack.pop_back();
+    }
+  }
+  return true;
+}
+
 /// One lateral side: layers from the road edge and the tight edges (weights set later).
 void lateral_side(const TrafficScene& scene, const Lists& cone, int edge, std::vector<int>& layer,
                   std::vector<std::vector<Influence>>& out, std::vector<int>& cached_order) {
   const int n = scene.size();
-  layer = edge == kLeftEdge
-              ? longest_path_layers(scene, cone, [](const Vehicle& v) { return v.left(); }, "X (left cones)", cached_order).layer
-              : longest_path_layers(scene, cone, [](const Vehicle& v) { return -v.right(); }, "X (right cones)", cached_order).layer;
+  std::vector<std::pair<int, std::size_t>> stack;
+  if (!layers_by_search(cone, layer, stack)) {  // a cycle: reported with its vehicles
+    layer = edge == kLeftEdge
+                ? longest_path_layers(scene, cone, [](const Vehicle& v) { return v.left(); }, "X (left cones)", cached_order).layer
+                : longest_path_layers(scene, cone, [](const Vehicle& v) { return -v.right(); }, "X (right cones)", cached_order).layer;
+  }
   out.resize(static_cast<std::size_t>(n));
   for (auto& l : out) l.clear();
   for (int i = 0; i < n; ++i) {
@@ -153,7 +198,8 @@ InfluenceGraphs influence_graphs(const TrafficScene& scene, const ConeGraphs& co
 }
 
 void influence_graphs(const TrafficScene& scene, const ConeGraphs& cones,
-                      const ConeOptions& cone_options, const InfluenceOptions& o, InfluenceGraphs& g) {
+                      const ConeOptions& cone_options, const InfluenceOptions& o, InfluenceGraphs& g,
+                      common::ChunkPool* pool) {
   const int n = scene.size();
   if (static_cast<int>(cones.ahead.size()) != n || static_cast<int>(cones.left.size()) != n ||
       static_cast<int>(cones.right.size()) != n)
@@ -162,71 +208,86 @@ void influence_graphs(const TrafficScene& scene, const ConeGraphs& cones,
     throw std::invalid_argument("influence graphs: leader_y must be finite");
   if (!(o.min_distance > 0))
     throw std::invalid_argument("influence graphs: min_distance must be > 0");
-  g.y.resize(static_cast<std::size_t>(n));
-  for (auto& l : g.y) l.clear();
-  g.free.assign(static_cast<std::size_t>(n), 0);
+  // The three layerings are independent: Y on the calling thread, both lateral sides on
+  // another when there is a pool (for_chunks gives task 0 a chunk of its own and tasks 1-2
+  // the next). Each writes only its own members, so the graphs do not depend on the threads;
+  // an error of Y comes first, as it would in sequence.
+  auto longitudinal = [&] {
+    g.y.resize(static_cast<std::size_t>(n));
+    for (auto& l : g.y) l.clear();
+    g.free.assign(static_cast<std::size_t>(n), 0);
 
-  // Y: drop unmodelled vehicles ahead of the pseudo-leader (copying the lists only if there
-  // are any); a_0^y visible within range.
-  bool drop = false;
-  for (const Vehicle& b : scene.vehicles) drop = drop || (!b.modelled && b.y > o.leader_y);
-  Lists filtered;
-  if (drop) {
-    filtered.resize(static_cast<std::size_t>(n));
-    for (int i = 0; i < n; ++i)
-      for (int j : cones.ahead[static_cast<std::size_t>(i)]) {
-        const Vehicle& b = scene.vehicles[static_cast<std::size_t>(j)];
-        if (b.modelled || b.y <= o.leader_y) filtered[static_cast<std::size_t>(i)].push_back(j);
-      }
-  }
-  const Lists& ahead = drop ? filtered : cones.ahead;
-  std::vector<char> leader_visible(static_cast<std::size_t>(n), 0);
-  for (int i = 0; i < n; ++i) {
-    const Vehicle& a = scene.vehicles[static_cast<std::size_t>(i)];
-    const double ahead_of_front = o.leader_y - a.front();
-    leader_visible[static_cast<std::size_t>(i)] =
-        ahead_of_front >= 0 && ahead_of_front <= cone_options.range_y;
-  }
-  Layering y = longest_path_layers(scene, ahead, [](const Vehicle& v) { return -v.front(); }, "Y", g.order_y);
-  g.layer_y = std::move(y.layer);
-
-  // Reachability from a_0^y: through a visible leader or a reachable modelled vehicle seen,
-  // settled in the topological order of the layering.
-  std::vector<char> rooted(static_cast<std::size_t>(n), 0);
-  for (int i : y.order) {
-    bool r = leader_visible[static_cast<std::size_t>(i)] != 0;
-    for (int j : ahead[static_cast<std::size_t>(i)])
-      r = r || rooted[static_cast<std::size_t>(j)];
-    rooted[static_cast<std::size_t>(i)] = r;
-    if (!r && o.free_vehicles == FreeVehicles::error && scene.vehicles[static_cast<std::size_t>(i)].modelled) {
+    // Y: drop unmodelled vehicles ahead of the pseudo-leader (copying the lists only if there
+    // are any); a_0^y visible within range.
+    bool drop = false;
+    for (const Vehicle& b : scene.vehicles) drop = drop || (!b.modelled && b.y > o.leader_y);
+    Lists filtered;
+    if (drop) {
+      filtered.resize(static_cast<std::size_t>(n));
+      for (int i = 0; i < n; ++i)
+        for (int j : cones.ahead[static_cast<std::size_t>(i)]) {
+          const Vehicle& b = scene.vehicles[static_cast<std::size_t>(j)];
+          if (b.modelled || b.y <= o.leader_y) filtered[static_cast<std::size_t>(i)].push_back(j);
+        }
+    }
+    const Lists& ahead = drop ? filtered : cones.ahead;
+    std::vector<char> leader_visible(static_cast<std::size_t>(n), 0);
+    for (int i = 0; i < n; ++i) {
       const Vehicle& a = scene.vehicles[static_cast<std::size_t>(i)];
-      std::ostringstream msg;
-      msg << "influence graph Y: vehicle " << i << " (x = " << a.x << " m, y = " << a.y
-          << " m) has no path from the pseudo-leader a_0^y (Algorithm 7.2.1 assumes one): it sees "
-          << ahead[static_cast<std::size_t>(i)].size() << " vehicle(s) ahead, none of them led, and the "
-          << "pseudo-leader at y = " << o.leader_y << " m is " << o.leader_y - a.front()
-          << " m ahead of its front (range_y = " << cone_options.range_y
-          << " m); set free_vehicles = \"preferred_speed\" to let such vehicles drive alone";
-      throw std::invalid_argument(msg.str());
+      const double ahead_of_front = o.leader_y - a.front();
+      leader_visible[static_cast<std::size_t>(i)] =
+          ahead_of_front >= 0 && ahead_of_front <= cone_options.range_y;
     }
-  }
+    Layering y = longest_path_layers(scene, ahead, [](const Vehicle& v) { return -v.front(); }, "Y", g.order_y);
+    g.layer_y = std::move(y.layer);
 
-  for (int i = 0; i < n; ++i) {
-    const Vehicle& a = scene.vehicles[static_cast<std::size_t>(i)];
-    if (!a.modelled) continue;
-    const int want = g.layer_y[static_cast<std::size_t>(i)] - 1;
-    auto& list = g.y[static_cast<std::size_t>(i)];
-    for (int j : ahead[static_cast<std::size_t>(i)]) {
-      if (g.layer_y[static_cast<std::size_t>(j)] == want) list.push_back({j, 1});
+    // Reachability from a_0^y: through a visible leader or a reachable modelled vehicle seen,
+    // settled in the topological order of the layering.
+    std::vector<char> rooted(static_cast<std::size_t>(n), 0);
+    for (int i : y.order) {
+      bool r = leader_visible[static_cast<std::size_t>(i)] != 0;
+      for (int j : ahead[static_cast<std::size_t>(i)])
+        r = r || rooted[static_cast<std::size_t>(j)];
+      rooted[static_cast<std::size_t>(i)] = r;
+      if (!r && o.free_vehicles == FreeVehicles::error && scene.vehicles[static_cast<std::size_t>(i)].modelled) {
+        const Vehicle& a = scene.vehicles[static_cast<std::size_t>(i)];
+        std::ostringstream msg;
+        msg << "influence graph Y: vehicle " << i << " (x = " << a.x << " m, y = " << a.y
+            << " m) has no path from the pseudo-leader a_0^y (Algorithm 7.2.1 assumes one): it sees "
+            << ahead[static_cast<std::size_t>(i)].size() << " vehicle(s) ahead, none of them led, and the "
+            << "pseudo-leader at y = " << o.leader_y << " m is " << o.leader_y - a.front()
+            << " m ahead of its front (range_y = " << cone_options.range_y
+            << " m); set free_vehicles = \"preferred_speed\" to let such vehicles drive alone";
+        throw std::invalid_argument(msg.str());
+      }
     }
-    if (want == 0 && leader_visible[static_cast<std::size_t>(i)]) list.push_back({kPseudoLeader, 1});
-    g.free[static_cast<std::size_t>(i)] = list.empty();  // only under FreeVehicles::preferred_speed
-    by_source(list);
-  }
 
-  lateral_side(scene, cones.left, kLeftEdge, g.layer_left, g.left, g.order_left);
-  lateral_side(scene, cones.right, kRightEdge, g.layer_right, g.right, g.order_right);
-  reweight(g, scene, o.leader_y, o.min_distance);
+    for (int i = 0; i < n; ++i) {
+      const Vehicle& a = scene.vehicles[static_cast<std::size_t>(i)];
+      if (!a.modelled) continue;
+      const int want = g.layer_y[static_cast<std::size_t>(i)] - 1;
+      auto& list = g.y[static_cast<std::size_t>(i)];
+      for (int j : ahead[static_cast<std::size_t>(i)]) {
+        if (g.layer_y[static_cast<std::size_t>(j)] == want) list.push_back({j, 1});
+      }
+      if (want == 0 && leader_visible[static_cast<std::size_t>(i)]) list.push_back({kPseudoLeader, 1});
+      g.free[static_cast<std::size_t>(i)] = list.empty();  // only under FreeVehicles::preferred_speed
+      by_source(list);
+    }
+  };
+  auto task = [&](std::size_t begin, std::size_t end) {
+    for (std::size_t t = begin; t < end; ++t) {
+      if (t == 0) longitudinal();
+      else if (t == 1) lateral_side(scene, cones.left, kLeftEdge, g.layer_left, g.left, g.order_left);
+      else lateral_side(scene, cones.right, kRightEdge, g.layer_right, g.right, g.order_right);
+    }
+  };
+  if (pool != nullptr && pool->threads() > 1 && n >= 2 * kMinVehiclesPerChunk) {
+    pool->for_chunks(3, 1, task);
+  } else {
+    task(0, 3);
+  }
+  reweight(g, scene, o.leader_y, o.min_distance, pool);
 }
 
 namespace {
@@ -245,13 +306,20 @@ void weigh(std::vector<Influence>& list, const Vehicle& a, const TrafficScene& s
 
 }  // namespace
 
-void reweight(InfluenceGraphs& g, const TrafficScene& scene, double leader_y, double min_distance) {
-  for (int i = 0; i < g.size(); ++i) {
-    const Vehicle& a = scene.vehicles[static_cast<std::size_t>(i)];
-    const auto k = static_cast<std::size_t>(i);
-    weigh(g.y[k], a, scene, leader_y, min_distance, 1.0);
-    weigh(g.left[k], a, scene, leader_y, min_distance, 0.5);
-    weigh(g.right[k], a, scene, leader_y, min_distance, 0.5);
+void reweight(InfluenceGraphs& g, const TrafficScene& scene, double leader_y, double min_distance,
+              common::ChunkPool* pool) {
+  auto rows = [&](std::size_t begin, std::size_t end) {
+    for (std::size_t k = begin; k < end; ++k) {
+      const Vehicle& a = scene.vehicles[k];
+      weigh(g.y[k], a, scene, leader_y, min_distance, 1.0);
+      weigh(g.left[k], a, scene, leader_y, min_distance, 0.5);
+      weigh(g.right[k], a, scene, leader_y, min_distance, 0.5);
+    }
+  };
+  if (pool != nullptr) {
+    pool->for_chunks(static_cast<std::size_t>(g.size()), kMinVehiclesPerChunk, rows);
+  } else {
+    rows(0, static_cast<std::size_t>(g.size()));
   }
 }
 

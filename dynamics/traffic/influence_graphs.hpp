@@ -36,6 +36,10 @@
 #include "mast/dynamics/traffic/traffic_scene.hpp"
 #include "mast/dynamics/traffic/visibility_cones.hpp"
 
+namespace mast::common {
+class ChunkPool;
+}
+
 namespace mast::dynamics::traffic {
 
 inline constexpr int kPseudoLeader = -1;  // a_0^y
@@ -102,14 +106,16 @@ struct InfluenceGraphs {
 /// vehicles.
 InfluenceGraphs influence_graphs(const TrafficScene& scene, const ConeGraphs& cones,
                                  const ConeOptions& cone_options, const InfluenceOptions& options);
-/// The same into `out`, reusing its lists' memory.
+/// The same into `out`, reusing its lists' memory; with a pool, the three layerings run side
+/// by side and the weights in chunks (the same graphs for any number of threads).
 void influence_graphs(const TrafficScene& scene, const ConeGraphs& cones,
                       const ConeOptions& cone_options, const InfluenceOptions& options,
-                      InfluenceGraphs& out);
+                      InfluenceGraphs& out, common::ChunkPool* pool = nullptr);
 
 /// Weights of the same edges recomputed from the distances in `scene` with the pseudo-leader
-/// at leader_y (the rule above).
-void reweight(InfluenceGraphs& g, const TrafficScene& scene, double leader_y, double min_distance);
+/// at leader_y (the rule above); per vehicle, in chunks on `pool` when given.
+void reweight(InfluenceGraphs& g, const TrafficScene& scene, double leader_y, double min_distance,
+              common::ChunkPool* pool = nullptr);
 
 /// Laplacians over the modelled vehicles in the order `modelled` (ids), with entries
 /// l_ij = -w_ij and l_ii = sum_j w_ij (7.1), edges from unmodelled vehicles left out.

@@ -159,7 +159,7 @@ LaneLessTrace simulate_lane_less(const TrafficScene& scene,
       } else {
         cone_graphs(current, o.cones, ConeSearch::sorted_y, cones, pool.get());
       }
-      influence_graphs(current, cones, o.cones, io, out);
+      influence_graphs(current, cones, o.cones, io, out, pool.get());
     } catch (const std::invalid_argument& e) {
       std::ostringstream msg;
       msg << "at t = " << t << " s: " << e.what();
@@ -194,7 +194,7 @@ LaneLessTrace simulate_lane_less(const TrafficScene& scene,
       check_overlaps(t0);
       const double leader = leader_at(t0);
       if (o.fixed_graph) {
-        if (o.reweight_every_step) reweight(graph, current, leader, o.min_distance);
+        if (o.reweight_every_step) reweight(graph, current, leader, o.min_distance, pool.get());
       } else {
         build_into(t0, next);
         GraphSwitchRecord rec{t0, {}};
@@ -204,7 +204,7 @@ LaneLessTrace simulate_lane_less(const TrafficScene& scene,
           if (o.reweight_every_step) std::swap(graph, next);  // same edges, current distances
         } else if (since_switch + 1e-9 < o.min_hold) {
           ++trace.held_switches;  // hysteresis: keep the current edges
-          if (o.reweight_every_step) reweight(graph, current, leader, o.min_distance);
+          if (o.reweight_every_step) reweight(graph, current, leader, o.min_distance, pool.get());
         } else {
           std::swap(graph, next);
           since_switch = 0;

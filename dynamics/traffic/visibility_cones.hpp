@@ -64,7 +64,9 @@ struct ConeOptions {
   double range_x = std::numeric_limits<double>::infinity();  // m, depth sideways, > 0
 };
 
-/// Per vehicle i: the ids of the vehicles inside its cones, ascending (every builder).
+/// Per vehicle i: the ids of the vehicles inside its cones, along the road: ascending by
+/// (centre y, id), from every builder (the sorted index finds them in that order; sorting by
+/// id cost a fifth of a scale-case step once the ids no longer follow y).
 struct ConeGraphs {
   std::vector<std::vector<int>> ahead, left, right;
   std::vector<int> search_order;  // workspace: the index's order, reused by the next build

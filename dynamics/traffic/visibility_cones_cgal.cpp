@@ -212,6 +212,10 @@ ConeGraphs cone_graphs_brute_force(const TrafficScene& scene, const ConeOptions&
       std::vector<int>& out = list_of(g, side, i);
       for (int j = 0; j < n; ++j)
         if (j != i && CGAL::do_intersect(t, rects[static_cast<std::size_t>(j)])) out.push_back(j);
+      std::sort(out.begin(), out.end(), [&](int a, int b) {  // the lists' order (sort_along_road)
+        const double ya = scene.vehicles[static_cast<std::size_t>(a)].y, yb = scene.vehicles[static_cast<std::size_t>(b)].y;
+        return ya < yb || (ya == yb && a < b);
+      });
     }
   }
   return g;
@@ -309,11 +313,29 @@ struct SortedIndex {
   }
 };
 
-void sort_lists(ConeGraphs& g, int i) {
-  for (ConeSide side : kSides) {
-    std::vector<int>& l = list_of(g, side, i);
-    std::sort(l.begin(), l.end());
+// The lists' order: along the road, by (centre y, id), which is the order in which the sorted
+// index's scan finds them, so that builder needs no sort. The other builders sort into it:
+// the Verlet lists' candidates are in the order of their rebuild, nearly this one, where
+// insertion sort is O(k) (it gives up for std::sort after 4 k moves).
+void sort_along_road(std::vector<int>& l, const TrafficScene& scene) {
+  auto less = [&](int a, int b) {
+    const double ya = scene.vehicles[static_cast<std::size_t>(a)].y, yb = scene.vehicles[static_cast<std::size_t>(b)].y;
+    return ya < yb || (ya == yb && a < b);
+  };
+  std::size_t moves = 0;
+  const std::size_t cap = 4 * l.size();
+  for (std::size_t i = 1; i < l.size() && moves <= cap; ++i) {
+    const int v = l[i];
+    std::size_t j = i;
+    for (; j > 0 && less(v, l[j - 1]); --j) l[j] = l[j - 1];
+    l[j] = v;
+    moves += i - j;
   }
+  if (moves > cap) std::sort(l.begin(), l.end(), less);
+}
+
+void sort_lists(ConeGraphs& g, int i, const TrafficScene& scene) {
+  for (ConeSide side : kSides) sort_along_road(list_of(g, side, i), scene);
 }
 
 }  // namespace
@@ -341,8 +363,7 @@ void cone_graphs(const TrafficScene& scene, const ConeOptions& o, ConeSearch sea
         index.scan(box[2], box[3], [&](std::size_t k) {
           const int j = (*index.order)[k];
           if (j != i) dq.test(g, i, j, scene.vehicles[static_cast<std::size_t>(j)]);
-        });
-        sort_lists(g, i);
+        });  // found along the road: already in the lists' order
       }
     });
     return;
@@ -367,7 +388,7 @@ void cone_graphs(const TrafficScene& scene, const ConeOptions& o, ConeSearch sea
             list_of(g, kSides[k], i).push_back(j);
         }
       }
-      sort_lists(g, i);
+      sort_lists(g, i, scene);
     }
   });
 }
@@ -390,7 +411,7 @@ void cone_graphs(const TrafficScene& scene, const ConeOptions& o, ConeCandidates
   const double tol = 1e-9 * (1 + setup.extent);
   auto test_candidates = [&](std::size_t i, const DriverQueries& dq) {
     for (int j : lists.candidates[i]) dq.test(g, static_cast<int>(i), j, scene.vehicles[static_cast<std::size_t>(j)]);
-    sort_lists(g, static_cast<int>(i));
+    sort_lists(g, static_cast<int>(i), scene);
   };
 
   // (i) of the rule, relative to the mean motion along the road since the rebuild.

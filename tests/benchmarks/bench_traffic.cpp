@@ -16,10 +16,22 @@
 // in SUMO: a straight one-way road 20 km x 12 m, 10,000 vehicles (70 % cars 4.5 m x 1.8 m, 30 %
 // motorcycles 2.0 m x 0.8 m), 60 s at 10 Hz, every graph rebuilt at every step. Counter
 // vehicle_updates_per_s = 10,000 x 600 / wall time of the run.
+//
+// LaneLessGrowth/vehicles/threads: the scale case's density and model from 10^3 to 10^6
+// vehicles (the road 2 m per vehicle long: 2,000 km for 10^6), 5 s at 10 Hz, on 1 or 2
+// threads. Counters: seconds_per_step, vehicle_updates_per_s, and the process's memory:
+// peak_rss_mb (the high-water mark of the resident set) and rss_per_vehicle_bytes (that mark
+// less the resident set before the scene was made, over n). The memory counters describe one
+// size only when the process runs that size alone: scripts/bench/lane_less_growth.sh runs each
+// size in a process of its own.
 //   mast_bench --benchmark_filter='ConeGraphs|InfluenceGraphs|LaneLessScale'
 #include <benchmark/benchmark.h>
 
+#include <sys/resource.h>
+#include <unistd.h>
+
 #include <chrono>
+#include <fstream>
 #include <random>
 
 #include "mast/common/chunk_pool.hpp"
@@ -167,6 +179,56 @@ BENCHMARK(LaneLessScaleCase)
     ->Args({1, 100})
     ->Args({2, 0})
     ->Args({2, 100})
+    ->Iterations(1)
+    ->Unit(benchmark::kSecond)
+    ->UseRealTime();
+
+// Resident set now (/proc/self/statm) and its high-water mark (getrusage), in bytes.
+double resident_bytes() {
+  std::ifstream statm("/proc/self/statm");
+  long pages = 0, resident = 0;
+  statm >> pages >> resident;
+  return static_cast<double>(resident) * static_cast<double>(::sysconf(_SC_PAGESIZE));
+}
+double peak_resident_bytes() {
+  rusage u{};
+  ::getrusage(RUSAGE_SELF, &u);
+  return static_cast<double>(u.ru_maxrss) * 1024.0;  // ru_maxrss is in KiB on Linux
+}
+
+void LaneLessGrowth(benchmark::State& state) {
+  const double before = resident_bytes();
+  const int n = static_cast<int>(state.range(0));
+  const tr::TrafficScene scene = dense_scene(n);
+  tr::LaneLessOptions o;
+  o.cones = scale_cones();
+  o.free_vehicles = tr::FreeVehicles::preferred_speed;
+  o.gains.k_y = 1, o.gains.b_y = 1.5, o.gains.g_y = 4, o.gains.k_tilde = 0.2;
+  o.gains.k_x = 1, o.gains.b_x = 1.5, o.gains.v_y0 = 10;
+  o.duration = 5;
+  o.step = 0.1;
+  o.output_interval = 0;
+  o.threads = static_cast<int>(state.range(1));
+  long updates = 0, steps = 0, overlaps = 0;
+  double seconds = 0;
+  for (auto _ : state) {
+    const auto t0 = std::chrono::steady_clock::now();
+    const tr::LaneLessTrace trace = tr::simulate_lane_less(scene, {}, o);
+    seconds += std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    updates += trace.vehicle_updates;
+    steps += trace.updates;
+    overlaps += trace.overlaps.events;
+  }
+  state.counters["vehicles"] = n;
+  state.counters["seconds_per_step"] = seconds / static_cast<double>(steps);
+  state.counters["vehicle_updates_per_s"] = static_cast<double>(updates) / seconds;
+  state.counters["overlap_events"] = static_cast<double>(overlaps) / state.iterations();
+  state.counters["peak_rss_mb"] = peak_resident_bytes() / 1e6;
+  state.counters["rss_per_vehicle_bytes"] = (peak_resident_bytes() - before) / n;
+}
+BENCHMARK(LaneLessGrowth)
+    ->ArgNames({"vehicles", "threads"})
+    ->ArgsProduct({{1'000, 10'000, 100'000, 1'000'000}, {1, 2}})
     ->Iterations(1)
     ->Unit(benchmark::kSecond)
     ->UseRealTime();

@@ -133,3 +133,29 @@ TEST(ConeVerletLists, SimulationWithASkinIsTheSimulationWithout) {
   EXPECT_GT(verlet.cone_list_rebuilds, 0);
   EXPECT_LE(verlet.cone_list_rebuilds, verlet.updates);
 }
+
+// Rule (ii) on its own: nobody moves, so rule (i) keeps the lists, but a vehicle beyond the
+// driver's grown box grows until its rear enters the driver's cone. Only the query box's
+// growth (the largest half length is part of it) can tell that the lists are stale.
+TEST(ConeVerletLists, AQueryBoxThatGrowsRebuildsTheListsWhenNobodyMoves) {
+  TrafficScene s;
+  s.road.width = 8;
+  Vehicle driver;
+  driver.x = 4, driver.y = 0;  // front at 2.25 m: the 30 m cone ahead reaches y = 32.25 m
+  Vehicle far = driver;
+  far.y = 36;  // rear at 33.75 m, centre beyond the box grown by the skin (34.5 + 1 m)
+  s.vehicles = {driver, far};
+  ConeOptions o;
+  o.range_y = 30;
+  ConeCandidates lists;
+  lists.skin = 1;
+  ConeGraphs verlet;
+  cone_graphs(s, o, lists, verlet);
+  EXPECT_TRUE(verlet.ahead[0].empty());
+  s.vehicles[1].length = 12;  // rear at 30 m: inside the cone; no centre has moved
+  cone_graphs(s, o, lists, verlet);
+  EXPECT_EQ(verlet.ahead[0], std::vector<int>{1});
+  expect_equal(verlet, cone_graphs(s, o), 0, 1);
+  EXPECT_EQ(lists.rebuilds, 2);
+  EXPECT_EQ(lists.reuses, 0);
+}

@@ -64,9 +64,7 @@ TEST(VisibilityCones, IndexedGraphsEqualBruteForceOnRandomScenarios) {
     if (unit(rng) < 0.3) o.range_x = 0.5 + unit(rng) * 10;
     const ConeGraphs brute = cone_graphs_brute_force(s, o);
     for (ConeSearch search : {ConeSearch::sorted_y, ConeSearch::kd_tree}) {
-      ConeGraphs fast = cone_graphs(s, o, search);
-      for (auto* lists : {&fast.ahead, &fast.left, &fast.right})
-        for (auto& l : *lists) std::sort(l.begin(), l.end());  // the index's order is its own
+      const ConeGraphs fast = cone_graphs(s, o, search);  // the same lists in the same order
       ASSERT_EQ(fast.ahead, brute.ahead) << "scenario " << c;
       ASSERT_EQ(fast.left, brute.left) << "scenario " << c;
       ASSERT_EQ(fast.right, brute.right) << "scenario " << c;
