@@ -21,7 +21,7 @@ trap 'rm -rf "$work"' EXIT
 echo "== load before: $(uptime)"
 for n in $sizes; do
   for t in 1 2; do
-    "$build/tests/benchmarks/mast_bench" --benchmark_filter="LaneLessGrowth/vehicles:$n/threads:$t\$" \
+    "$build/tests/benchmarks/mast_bench" --benchmark_filter="LaneLessGrowth/vehicles:$n/threads:$t/" \
       --benchmark_format=json > "$work/$n-$t.json"
     /usr/bin/python3 -c "import json,sys; b=json.load(open(sys.argv[1]))['benchmarks'][0]; print(f\"{int(b['vehicles'])} vehicles, {sys.argv[2]} thread(s): {b['seconds_per_step']:.4g} s/step, {b['vehicle_updates_per_s']:.4g} updates/s, peak {b['peak_rss_mb']:.1f} MB, {b['rss_per_vehicle_bytes']:.0f} B/vehicle\")" "$work/$n-$t.json" "$t"
   done

@@ -2,8 +2,10 @@
 # The lane-less scale case side by side on this machine: mast's simulator
 # (LaneLessScaleCase in tests/benchmarks/bench_traffic.cpp) and SUMO's sublane model
 # (scripts/bench/sumo_scale_case.py): a straight one-way road 20 km x 12 m, 10,000 vehicles
-# (70 % cars 4.5 m x 1.8 m, 30 % motorcycles 2.0 m x 0.8 m), 60 s at 10 Hz. Both run one after
-# the other, unniced, single-threaded; prints both vehicle-updates per second and their ratio.
+# (70 % cars 4.5 m x 1.8 m, 30 % motorcycles 2.0 m x 0.8 m), 60 s at 10 Hz. All run one after
+# the other, unniced: mast on one thread and on every core (LaneLessScaleCase/threads:1 and
+# /threads:N, N = nproc), then SUMO (single-threaded); prints the vehicle-updates per second
+# of each and the ratios of both mast rows to SUMO.
 #
 # usage: bash scripts/bench/traffic_vs_sumo.sh [BUILD_DIR]     (default: build)
 # Installs Debian's sumo (1.15) when it is missing; builds mast_bench when it is missing.
@@ -22,12 +24,16 @@ fi
 work="$(mktemp -d)"
 trap 'rm -rf "$work"' EXIT
 
-echo "== mast: LaneLessScaleCase"
-"$build/tests/benchmarks/mast_bench" --benchmark_filter='LaneLessScaleCase/threads:1/skin_cm:0' \
-  --benchmark_format=json > "$work/mast.json"
-mast_ups=$(/usr/bin/python3 -c "import json,sys; b=json.load(open(sys.argv[1]))['benchmarks'][0]; print(b['vehicle_updates_per_s'])" "$work/mast.json")
-mast_s=$(/usr/bin/python3 -c "import json,sys; b=json.load(open(sys.argv[1]))['benchmarks'][0]; print(b['real_time'])" "$work/mast.json")
-echo "mast: ${mast_s} s, ${mast_ups} vehicle-updates/s"
+cores="$(nproc)"
+declare -A mast_ups
+for threads in 1 "$cores"; do
+  echo "== mast: LaneLessScaleCase on $threads thread(s)"
+  "$build/tests/benchmarks/mast_bench" --benchmark_filter="LaneLessScaleCase/threads:$threads/skin_cm:0/" \
+    --benchmark_format=json > "$work/mast$threads.json"
+  mast_ups[$threads]=$(/usr/bin/python3 -c "import json,sys; b=json.load(open(sys.argv[1]))['benchmarks'][0]; print(b['vehicle_updates_per_s'])" "$work/mast$threads.json")
+  mast_s=$(/usr/bin/python3 -c "import json,sys; b=json.load(open(sys.argv[1]))['benchmarks'][0]; print(b['real_time'])" "$work/mast$threads.json")
+  echo "mast, $threads thread(s): ${mast_s} s, ${mast_ups[$threads]} vehicle-updates/s"
+done
 
 echo "== SUMO: sublane model (SL2015, lateral resolution 0.8 m), 100 m edges"
 NICE="" bash "$root/scripts/bench/run_sumo_scale_case.sh" "$work/sumo" > "$work/sumo.log" 2>&1 || {
@@ -35,4 +41,6 @@ NICE="" bash "$root/scripts/bench/run_sumo_scale_case.sh" "$work/sumo" > "$work/
 line=$(grep '^sumo_result' "$work/sumo.log")
 echo "$line"
 sumo_ups=$(echo "$line" | sed -n 's/.*updates_per_s=\([0-9.]*\).*/\1/p')
-/usr/bin/python3 -c "import sys; m, s = float(sys.argv[1]), float(sys.argv[2]); print(f'ratio mast / SUMO = {m / s:.1f} (mast {m:.0f}, SUMO {s:.0f} vehicle-updates/s)')" "$mast_ups" "$sumo_ups"
+for threads in 1 "$cores"; do
+  /usr/bin/python3 -c "import sys; m, s = float(sys.argv[1]), float(sys.argv[2]); print(f'ratio mast on {sys.argv[3]} thread(s) / SUMO = {m / s:.1f} (mast {m:.0f}, SUMO {s:.0f} vehicle-updates/s)')" "${mast_ups[$threads]}" "$sumo_ups" "$threads"
+done
