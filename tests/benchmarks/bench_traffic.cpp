@@ -58,6 +58,19 @@ tr::ConeOptions scale_cones() {
   return o;
 }
 
+// The scale case's model: X and Y, the gains below, 10 Hz graph updates, no samples kept.
+tr::LaneLessOptions scale_options(double duration) {
+  tr::LaneLessOptions o;
+  o.cones = scale_cones();
+  o.free_vehicles = tr::FreeVehicles::preferred_speed;
+  o.gains.k_y = 1, o.gains.b_y = 1.5, o.gains.g_y = 4, o.gains.k_tilde = 0.2;
+  o.gains.k_x = 1, o.gains.b_x = 1.5, o.gains.v_y0 = 10;
+  o.duration = duration;
+  o.step = 0.1;
+  o.output_interval = 0;
+  return o;
+}
+
 void ConeGraphs(benchmark::State& state) {
   const tr::TrafficScene scene = dense_scene(static_cast<int>(state.range(0)));
   const tr::ConeOptions cones = scale_cones();
@@ -140,14 +153,7 @@ BENCHMARK(InfluenceGraphs)->RangeMultiplier(10)->Range(100, 100'000)->Unit(bench
 void LaneLessScaleCase(benchmark::State& state) {
   const int n = 10'000;
   const tr::TrafficScene scene = dense_scene(n);
-  tr::LaneLessOptions o;
-  o.cones = scale_cones();
-  o.free_vehicles = tr::FreeVehicles::preferred_speed;
-  o.gains.k_y = 1, o.gains.b_y = 1.5, o.gains.g_y = 4, o.gains.k_tilde = 0.2;
-  o.gains.k_x = 1, o.gains.b_x = 1.5, o.gains.v_y0 = 10;
-  o.duration = 60;
-  o.step = 0.1;
-  o.output_interval = 0;
+  tr::LaneLessOptions o = scale_options(60);
   o.threads = static_cast<int>(state.range(0));
   o.cone_skin = static_cast<double>(state.range(1)) / 100;
   long updates = 0, switches = 0, rebuilds = 0, overlaps = 0;
@@ -200,14 +206,7 @@ void LaneLessGrowth(benchmark::State& state) {
   const double before = resident_bytes();
   const int n = static_cast<int>(state.range(0));
   const tr::TrafficScene scene = dense_scene(n);
-  tr::LaneLessOptions o;
-  o.cones = scale_cones();
-  o.free_vehicles = tr::FreeVehicles::preferred_speed;
-  o.gains.k_y = 1, o.gains.b_y = 1.5, o.gains.g_y = 4, o.gains.k_tilde = 0.2;
-  o.gains.k_x = 1, o.gains.b_x = 1.5, o.gains.v_y0 = 10;
-  o.duration = 5;
-  o.step = 0.1;
-  o.output_interval = 0;
+  tr::LaneLessOptions o = scale_options(5);
   o.threads = static_cast<int>(state.range(1));
   long updates = 0, steps = 0, overlaps = 0;
   double seconds = 0;
