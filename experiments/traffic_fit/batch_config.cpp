@@ -77,6 +77,7 @@ BatchConfig read_batch_tables(const ConfigTable& root, TrafficFitConfig fit_conf
   c.class_names = c.class_names_given ? batch.strings("class_names", 1) : c.fit.data.class_names;
   c.holdout_fraction = batch.number_or("holdout_fraction", 0.3, Range{0.0, 1.0, true, false});
   c.holdout_seed = static_cast<std::uint64_t>(batch.integer_or("holdout_seed", 1, Range::non_negative()));
+  c.holdout_by_class = batch.choice_or("holdout_population", "class", {"class", "all"}) == "class";
   c.threads = static_cast<int>(batch.integer_or("threads", 1, Range::between(1, 1024)));
 
   c.inputs_json = c.fit.inputs();
@@ -87,7 +88,8 @@ BatchConfig read_batch_tables(const ConfigTable& root, TrafficFitConfig fit_conf
                             {"part", fitting::to_string(w.part)}, {"max_gap_s", w.max_gap_s},
                             {"min_leader_fraction", c.min_leader_fraction}, {"vehicles", c.vehicles},
                             {"class_names", c.class_names}, {"holdout_fraction", c.holdout_fraction},
-                            {"holdout_seed", c.holdout_seed}};
+                            {"holdout_seed", c.holdout_seed},
+                            {"holdout_population", c.holdout_by_class ? "class" : "all"}};
   c.use_data(std::move(c.fit.data), c.fit.source);
   return c;
 }

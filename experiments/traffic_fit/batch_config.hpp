@@ -10,7 +10,10 @@
 //            vehicles on a free road), vehicles = [data ids] (omit: every vehicle),
 //            class_names = [names of the data's integer classes 0, 1, ...] (omit: the data's
 //            own names, else the integers), holdout_fraction (share of the vehicles set aside
-//            for validation, in [0, 1), default 0.3), holdout_seed (default 1), threads
+//            for validation, in [0, 1), default 0.3), holdout_seed (default 1),
+//            holdout_population = "class" (each held-out vehicle predicted by the medians of
+//            its class's fitting set, the pooled ones when the class has none; default) or
+//            "all" (pooled), threads
 //            (vehicles fitted at once by the kind, default 1; the command line's --threads
 //            replaces it).
 #include <cstdint>
@@ -34,6 +37,7 @@ struct BatchConfig {
   bool class_names_given = false;        // by [batch] class_names, else the data's
   double holdout_fraction = 0.3;
   std::uint64_t holdout_seed = 1;
+  bool holdout_by_class = true;  // held-out vehicles predicted by their class's population
   int threads = 1;
   nlohmann::json inputs_json;
   std::vector<std::pair<double, double>> y_range;  // m, lowest and highest y of every vehicle of

@@ -1,5 +1,7 @@
 #include "mast/experiments/traffic_fit/batch_summary.hpp"
 
+#include "mast/common/text.hpp"
+
 #include <algorithm>
 #include <cmath>
 #include <functional>
@@ -7,6 +9,7 @@
 #include <map>
 #include <sstream>
 
+#include "mast/common/text.hpp"
 #include "mast/experiments/results/json_number.hpp"
 #include "mast/experiments/sweep/shared_work.hpp"
 #include "mast/experiments/traffic_fit/vehicle_fit.hpp"
@@ -100,6 +103,7 @@ std::vector<Column> columns_of(const BatchConfig& c) {
       const std::string key = w + "_" + e;
       add(key, [key](const json& r) { return at(r, {"errors", key.c_str()}); });
     }
+  add("pop_from", [](const json& r) { return at(r, {"population", "from"}); }, true);
   for (const auto& w : windows)
     for (const auto& e : pop) {
       const std::string key = w + "_" + e;
@@ -121,44 +125,73 @@ std::string significant(double v, int digits) {  // as the single fit's report
 BatchReport summarise_batch(const BatchConfig& c, const std::vector<fitting::VehicleWindow>& plan,
                             std::vector<json> records, int threads) {
   BatchReport out;
-  // The population: medians over the fitting set's solved fits.
+  // The populations: medians over the fitting set's solved fits, pooled ("all") and per class.
   std::vector<std::string> params;
   for (auto p : c.fit.setup.free) params.emplace_back(problems::kTrafficParameterNames[static_cast<std::size_t>(p)]);
-  json population = json::object(), idm_population = json::object();
-  long fitting_solved = 0;
-  for (const auto& name : params) {
-    std::vector<double> v;
+  struct Population {
+    json model = json::object(), idm = json::object();
+    long fits = 0;
+  };
+  auto population_of = [&](const std::string& cls) {
+    Population pop;
+    auto member = [&](const json& r) { return r["set"] == "fitting" && solved(r) && (cls == "all" || r["class"] == cls); };
+    for (const auto& name : params) {
+      std::vector<double> v;
+      for (const auto& r : records)
+        if (member(r)) v.push_back(number(at(r, {"estimate", name.c_str(), "value"})));
+      pop.fits = static_cast<long>(v.size());
+      pop.model[name] = number_or_null(median(v));
+    }
+    for (const char* k : kIdmKeysWithUnits) {
+      std::vector<double> v;
+      for (const auto& r : records)
+        if (member(r) && at(r, {"idm", "success"}) == true) v.push_back(number(at(r, {"idm", "values", k})));
+      pop.idm[k] = number_or_null(median(v));
+    }
+    return pop;
+  };
+  const Population pooled = population_of("all");
+  std::map<std::string, Population> by_class_population;
+  if (c.holdout_by_class)
     for (const auto& r : records)
-      if (r["set"] == "fitting" && solved(r)) v.push_back(number(at(r, {"estimate", name.c_str(), "value"})));
-    fitting_solved = static_cast<long>(v.size());
-    population[name] = number_or_null(median(v));
-  }
-  for (const char* k : kIdmKeysWithUnits) {
-    std::vector<double> v;
-    for (const auto& r : records)
-      if (r["set"] == "fitting" && solved(r) && at(r, {"idm", "success"}) == true)
-        v.push_back(number(at(r, {"idm", "values", k})));
-    idm_population[k] = number_or_null(median(v));
-  }
+      if (!r.contains("skipped") && !by_class_population.count(r["class"].get<std::string>()))
+        by_class_population[r["class"].get<std::string>()] = population_of(r["class"].get<std::string>());
+  const json& population = pooled.model;
+  const json& idm_population = pooled.idm;
+  const long fitting_solved = pooled.fits;
   const bool can_hold_out = fitting_solved > 0;
   if (can_hold_out) {
-    Eigen::VectorXd v = c.fit.setup.fixed.as_vector();
-    for (std::size_t q = 0; q < params.size(); ++q)
-      v(static_cast<Eigen::Index>(c.fit.setup.free[q])) = population[params[q]].get<double>();
-    problems::TrafficParameterValues model = problems::TrafficParameterValues::from_vector(v);
-    model.gains.vx_smoothing = c.fit.setup.fixed.gains.vx_smoothing;
-    problems::IdmParameters idm;
-    Eigen::VectorXd iv = idm.vector();
-    for (int k = 0; k < problems::kIdmParameters; ++k) {
-      const json& m = idm_population[kIdmKeysWithUnits[static_cast<std::size_t>(k)]];
-      if (m.is_number()) iv(k) = m.get<double>();
-    }
-    idm = problems::IdmParameters::from_vector(iv);
+    auto model_of = [&](const Population& pop) {
+      Eigen::VectorXd v = c.fit.setup.fixed.as_vector();
+      for (std::size_t q = 0; q < params.size(); ++q)
+        v(static_cast<Eigen::Index>(c.fit.setup.free[q])) = pop.model[params[q]].get<double>();
+      problems::TrafficParameterValues model = problems::TrafficParameterValues::from_vector(v);
+      model.gains.vx_smoothing = c.fit.setup.fixed.gains.vx_smoothing;
+      return model;
+    };
+    auto idm_of = [&](const Population& pop) {
+      problems::IdmParameters idm;
+      Eigen::VectorXd iv = idm.vector();
+      for (int k = 0; k < problems::kIdmParameters; ++k) {
+        const json& m = pop.idm[kIdmKeysWithUnits[static_cast<std::size_t>(k)]];
+        if (m.is_number()) iv(k) = m.get<double>();
+      }
+      return problems::IdmParameters::from_vector(iv);
+    };
     std::vector<std::size_t> held;
     for (std::size_t i = 0; i < records.size(); ++i)
       if (records[i]["set"] == "validation" && !records[i].contains("skipped")) held.push_back(i);
+    // A held-out vehicle is predicted by its class's population when that class has a solved
+    // fit in the fitting set, else by the pooled one.
+    std::vector<std::string> source(held.size(), "all");
+    for (std::size_t k = 0; k < held.size(); ++k) {
+      const auto it = by_class_population.find(records[held[k]]["class"].get<std::string>());
+      if (it != by_class_population.end() && it->second.fits > 0) source[k] = it->first;
+    }
     run_on_threads(held.size(), threads, [&](std::size_t k) {
-      records[held[k]]["population"] = predict_vehicle(c, plan[held[k]], model, idm);
+      const Population& pop = source[k] == "all" ? pooled : by_class_population.at(source[k]);
+      records[held[k]]["population"] = predict_vehicle(c, plan[held[k]], model_of(pop), idm_of(pop));
+      records[held[k]]["population"]["from"] = source[k];
     });
   }
 
@@ -226,6 +259,11 @@ BatchReport summarise_batch(const BatchConfig& c, const std::vector<fitting::Veh
   if (can_hold_out) {
     holdout["population"] = population;
     if (c.fit.idm) holdout["idm_population"] = idm_population;
+    holdout["by"] = c.holdout_by_class ? "class" : "all";
+    for (const auto& [name, pop] : by_class_population) {
+      holdout["population_by_class"][name] = {{"fits", pop.fits}, {"model", pop.model}};
+      if (c.fit.idm) holdout["population_by_class"][name]["idm"] = pop.idm;
+    }
     std::vector<const json*> fit_set, val_set;
     for (const json* r : by_class["all"]) (r->at("set") == "fitting" ? fit_set : val_set).push_back(r);
     holdout["fitting_set"] = stats_of(fit_set, [&](const std::string& n) { return is_result(n) && n.rfind("pop_", 0) != 0; });
@@ -279,9 +317,22 @@ BatchReport summarise_batch(const BatchConfig& c, const std::vector<fitting::Veh
   }
   md << "\n## Held-out prediction\n\n";
   if (can_hold_out) {
-    md << "The population (medians of the " << fitting_solved << " solved fits of the fitting set):";
-    for (const auto& [k, v] : population.items()) md << " " << k << " = " << (v.is_number() ? significant(v.get<double>(), 4) : "-");
-    md << ". On the " << held_solved << " solved vehicles of the validation set (median RMS, m):\n\n"
+    auto values = [&](const json& model) {
+      std::string text;
+      for (const auto& [k, v] : model.items()) text += " " + k + " = " + (v.is_number() ? significant(v.get<double>(), 4) : "-");
+      return text;
+    };
+    md << "The population (medians of the " << fitting_solved << " solved fits of the fitting set):" << values(population)
+       << ".";
+    if (c.holdout_by_class) {
+      md << " Each held-out vehicle is predicted by its own class's population (the pooled one when its class has no "
+            "solved fit in the fitting set):";
+      std::vector<std::string> parts;
+      for (const auto& [name, pop] : by_class_population)
+        parts.push_back(name + " (" + std::to_string(pop.fits) + " fits):" + (pop.fits > 0 ? values(pop.model) : std::string(" none")));
+      md << " " << common::join(parts, "; ") << ".";
+    }
+    md << " On the " << held_solved << " solved vehicles of the validation set (median RMS, m):\n\n"
           "| error | own fit | population |\n|---|---|---|\n";
     const json& vs = holdout["validation_set"];
     for (const auto& e : errs) {

@@ -158,7 +158,7 @@ TEST(TrafficFitBatch, RecoversTheTruthListsBadVehiclesAndPredictsTheHeldOutOnes)
   const auto t = mast::common::CsvTable::parse(slurp(d / "out" / "vehicles.csv"), "vehicles.csv",
                                                {"class", "set", "status", "k_y_flag", "b_y_flag", "g_y_flag",
                                                 "idm_status", "idm_v0_mps_flag", "idm_T_s_flag",
-                                                "idm_s0_m_flag", "idm_a_mps2_flag", "idm_b_mps2_flag"});
+                                                "idm_s0_m_flag", "idm_a_mps2_flag", "idm_b_mps2_flag", "pop_from"});
   const int n = pairs();
   ASSERT_EQ(t.rows(), static_cast<std::size_t>(n - 1)) << "every follower but the one with a gap";
   const auto cls = classes();
@@ -230,6 +230,27 @@ TEST(TrafficFitBatch, RecoversTheTruthListsBadVehiclesAndPredictsTheHeldOutOnes)
   }
   EXPECT_EQ(held, h["validation_solved"].get<int>());
   EXPECT_TRUE(h["validation_set"]["pop_val_model_y_rms_m"]["median"].is_number());
+  // Each held-out vehicle is predicted by its own class's population: the medians of that
+  // class's solved fits in the fitting set, recomputed here from the table.
+  EXPECT_EQ(h["by"], "class");
+  for (const auto& c : cls) {
+    std::vector<double> g;
+    for (std::size_t i = 0; i < t.rows(); ++i)
+      if (t.text_column("class")[i] == c.name && t.text_column("set")[i] == "fitting" && t.text_column("status")[i] == "solved")
+        g.push_back(t.at(i, "g_y"));
+    ASSERT_FALSE(g.empty()) << c.name;
+    std::sort(g.begin(), g.end());
+    const double med = g.size() % 2 ? g[g.size() / 2] : (g[g.size() / 2 - 1] + g[g.size() / 2]) / 2;
+    const json& pop = h["population_by_class"][c.name];
+    EXPECT_EQ(pop["fits"].get<std::size_t>(), g.size()) << c.name;
+    EXPECT_DOUBLE_EQ(pop["model"]["g_y"].get<double>(), med) << c.name;
+    EXPECT_NEAR(med, c.truth.gains.g_y, 0.1 * c.truth.gains.g_y) << c.name;
+  }
+  for (std::size_t i = 0; i < t.rows(); ++i) {
+    if (t.text_column("set")[i] == "validation" && t.text_column("status")[i] == "solved") {
+      EXPECT_EQ(t.text_column("pop_from")[i], t.text_column("class")[i]) << t.at(i, "id");
+    }
+  }
   for (const char* f : {"parameters.png", "idm_parameters.png", "errors.png", "report.md"})
     EXPECT_TRUE(fs::exists(d / "out" / f)) << f;
   EXPECT_NE(slurp(d / "out" / "report.md").find("too short"), std::string::npos);
@@ -321,6 +342,11 @@ TEST(TrafficFitBatch, BadConfigsNameTheKeyAndTheLimit) {
   EXPECT_EQ(missing.code, 2) << missing.out;
   EXPECT_NE(missing.out.find("vehicles[1]"), std::string::npos) << missing.out;
   EXPECT_NE(missing.out.find("77777"), std::string::npos) << missing.out;
+  const fs::path by = write_recording(d, "holdout_population = \"vehicle\"\n");
+  const auto population = run_mast(batch(by, d / "out"));
+  EXPECT_EQ(population.code, 2) << population.out;
+  EXPECT_NE(population.out.find("key 'batch.holdout_population' = \"vehicle\""), std::string::npos) << population.out;
+  EXPECT_NE(population.out.find("class"), std::string::npos) << population.out;
   const auto no_out = run_mast("fit traffic --all-vehicles --config " + cfg.string());
   EXPECT_EQ(no_out.code, 2);
   EXPECT_NE(no_out.out.find("--out"), std::string::npos) << no_out.out;
