@@ -2,13 +2,19 @@
 
 #include <algorithm>
 #include <cmath>
+#include <mutex>
 #include <tuple>
+#include <utility>
 
+#include "mast/common/chunk_pool.hpp"
 #include "mast/dynamics/traffic/sorted_order.hpp"
 
 namespace mast::dynamics::traffic {
 
 namespace {
+
+// Vehicles per chunk below which the scan stays on one thread.
+constexpr std::size_t kMinVehiclesPerChunk = 256;
 
 /// Takes pair (a, b) into `out`: an overlap when both gaps are negative, and the closest pair
 /// (ties: the smallest ids).
@@ -50,7 +56,8 @@ double footprint_separation(const FootprintGaps& g) {
   return std::sqrt(g.x * g.x + g.y * g.y);
 }
 
-void footprint_contacts(const TrafficScene& scene, std::vector<int>& order, SceneContacts& out) {
+void footprint_contacts(const TrafficScene& scene, std::vector<int>& order, SceneContacts& out,
+                        common::ChunkPool* pool) {
   clear(out);
   const int n = scene.size();
   std::vector<double> key(static_cast<std::size_t>(n));
@@ -61,20 +68,52 @@ void footprint_contacts(const TrafficScene& scene, std::vector<int>& order, Scen
     max_length = std::max(max_length, v.length);
   }
   sort_by_key(order, key);
-  for (std::size_t k = 0; k < order.size(); ++k) {
-    const int a = order[k];
-    const Vehicle& va = scene.vehicles[static_cast<std::size_t>(a)];
-    const double reach = (va.length + max_length) / 2;
-    for (std::size_t q = k + 1; q < order.size(); ++q) {
-      const int b = order[q];
-      // gap_y of (a, b) is at least this (|y_b - y_a| = y_b - y_a in this order), so no later
-      // vehicle is closer than the best pair or overlaps once it exceeds min_separation >= 0.
-      const double lower = (key[static_cast<std::size_t>(b)] - va.y) - reach;
-      if (lower > out.min_separation) break;
-      consider(scene, a, b, out);
+  // Positions [begin, end) of the order, each looking ahead to the end of the road. The pruning
+  // bound is the separation found so far in this range: a larger one than the whole scan's
+  // prunes less, never wrongly, so the overlaps and the closest pair are the same however the
+  // order is split.
+  auto scan = [&](std::size_t begin, std::size_t end, SceneContacts& part) {
+    for (std::size_t k = begin; k < end; ++k) {
+      const int a = order[k];
+      const Vehicle& va = scene.vehicles[static_cast<std::size_t>(a)];
+      const double reach = (va.length + max_length) / 2;
+      for (std::size_t q = k + 1; q < order.size(); ++q) {
+        const int b = order[q];
+        // gap_y of (a, b) is at least this (|y_b - y_a| = y_b - y_a in this order), so no later
+        // vehicle is closer than the best pair or overlaps once it exceeds min_separation >= 0.
+        const double lower = (key[static_cast<std::size_t>(b)] - va.y) - reach;
+        if (lower > part.min_separation) break;
+        consider(scene, a, b, part);
+      }
+    }
+    sort_overlaps(part);
+  };
+  if (pool == nullptr || pool->threads() == 1) {
+    scan(0, order.size(), out);
+    return;
+  }
+  std::mutex parts_mutex;
+  std::vector<std::pair<std::size_t, SceneContacts>> parts;
+  pool->for_chunks(order.size(), kMinVehiclesPerChunk, [&](std::size_t begin, std::size_t end) {
+    SceneContacts part;
+    clear(part);
+    scan(begin, end, part);
+    const std::lock_guard<std::mutex> lock(parts_mutex);
+    parts.emplace_back(begin, std::move(part));
+  });
+  std::sort(parts.begin(), parts.end(), [](const auto& p, const auto& q) { return p.first < q.first; });
+  for (auto& [begin, part] : parts) {
+    const std::size_t middle = out.overlaps.size();
+    out.overlaps.insert(out.overlaps.end(), part.overlaps.begin(), part.overlaps.end());
+    std::inplace_merge(out.overlaps.begin(), out.overlaps.begin() + static_cast<std::ptrdiff_t>(middle), out.overlaps.end(),
+                       [](const FootprintOverlap& p, const FootprintOverlap& q) { return std::tie(p.a, p.b) < std::tie(q.a, q.b); });
+    if (part.min_separation < out.min_separation ||
+        (part.min_separation == out.min_separation &&
+         std::tie(part.closest_a, part.closest_b) < std::tie(out.closest_a, out.closest_b))) {
+      out.min_separation = part.min_separation;
+      out.closest_a = part.closest_a, out.closest_b = part.closest_b;
     }
   }
-  sort_overlaps(out);
 }
 
 SceneContacts footprint_contacts(const TrafficScene& scene) {

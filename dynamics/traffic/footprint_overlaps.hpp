@@ -22,6 +22,10 @@
 
 #include "mast/dynamics/traffic/traffic_scene.hpp"
 
+namespace mast::common {
+class ChunkPool;
+}
+
 namespace mast::dynamics::traffic {
 
 struct FootprintOverlap {
@@ -48,7 +52,9 @@ double footprint_separation(const FootprintGaps& g);
 /// Overlaps and the closest pair of a scene, scanning in the order along the road. `order` is
 /// the workspace of sort_by_key (sorted_order.hpp): the previous call's order makes the sort
 /// O(n) when the vehicles moved little.
-void footprint_contacts(const TrafficScene& scene, std::vector<int>& order, SceneContacts& out);
+/// With a pool, the scan runs in chunks of the order along the road (the same result).
+void footprint_contacts(const TrafficScene& scene, std::vector<int>& order, SceneContacts& out,
+                        common::ChunkPool* pool = nullptr);
 SceneContacts footprint_contacts(const TrafficScene& scene);
 
 /// The same from every pair (O(n^2)).

@@ -130,21 +130,21 @@ LaneLessTrace simulate_lane_less(const TrafficScene& scene,
       v.x = s(4 * r), v.y = s(4 * r + 1), v.vx = s(4 * r + 2), v.vy = s(4 * r + 3);
     }
   };
-  std::vector<int> along_road;  // sort_by_key's workspace for the overlap scan
-  SceneContacts contacts;
-  auto check_overlaps = [&](double t) {
-    footprint_contacts(current, along_road, contacts);
-    trace.overlaps.add(t, contacts);
-  };
-  auto sample = [&](double t) {
-    trace.samples.push_back({t, leader_at(t), current.vehicles});
-  };
   // A pool only when some loop can use it (visibility_cones_cgal.cpp splits the drivers alike).
   std::unique_ptr<common::ChunkPool> pool;
   const int threads = common::resolve_threads(o.threads);
   if (threads > 1 && static_cast<std::size_t>(scene.size()) >= 2 * kMinVehiclesPerChunk)
     pool = std::make_unique<common::ChunkPool>(threads);
   trace.threads = pool ? threads : 1;
+  std::vector<int> along_road;  // sort_by_key's workspace for the overlap scan
+  SceneContacts contacts;
+  auto check_overlaps = [&](double t) {
+    footprint_contacts(current, along_road, contacts, pool.get());
+    trace.overlaps.add(t, contacts);
+  };
+  auto sample = [&](double t) {
+    trace.samples.push_back({t, leader_at(t), current.vehicles});
+  };
   ConeGraphs cones;  // reused at every rebuild
   ConeCandidates candidates;
   candidates.skin = o.cone_skin;
@@ -173,6 +173,7 @@ LaneLessTrace simulate_lane_less(const TrafficScene& scene,
   sample(0);
   check_overlaps(0);
   InfluenceGraphs graph, next;
+  std::vector<char> changed;  // per modelled vehicle: neighbour set changed at this update
   build_into(0, graph);
   double since_switch = 0;
   trace.interval_start.push_back(0);
@@ -198,8 +199,14 @@ LaneLessTrace simulate_lane_less(const TrafficScene& scene,
       } else {
         build_into(t0, next);
         GraphSwitchRecord rec{t0, {}};
-        for (int id : modelled)
-          if (!graph.same_neighbours(next, id)) rec.changed.push_back(id);
+        changed.assign(modelled.size(), 0);
+        auto compare = [&](std::size_t b, std::size_t e) {
+          for (std::size_t r = b; r < e; ++r) changed[r] = !graph.same_neighbours(next, modelled[r]);
+        };
+        if (pool) pool->for_chunks(modelled.size(), kMinVehiclesPerChunk, compare);
+        else compare(0, modelled.size());
+        for (std::size_t r = 0; r < modelled.size(); ++r)
+          if (changed[r]) rec.changed.push_back(modelled[r]);
         if (rec.changed.empty()) {
           if (o.reweight_every_step) std::swap(graph, next);  // same edges, current distances
         } else if (since_switch + 1e-9 < o.min_hold) {

@@ -6,6 +6,7 @@
 
 #include "mast/dynamics/traffic/footprint_overlaps.hpp"
 #include "mast/dynamics/traffic/lane_less_simulation.hpp"
+#include "mast/common/chunk_pool.hpp"
 #include "mast/dynamics/traffic/random_traffic.hpp"
 #include "tests/support/property_cases.hpp"
 
@@ -94,6 +95,37 @@ TEST(FootprintOverlaps, ScanAlongTheRoadEqualsEveryPairOnRandomScenes) {
     overlapping += static_cast<long>(all.overlaps.size());
   }
   EXPECT_GT(overlapping, cases);  // the scenes do overlap, often
+}
+
+// The scan split in chunks over threads finds the same overlaps, in the same order, and the same
+// closest pair as the scan on one thread and as every pair (scenes large enough to be split).
+TEST(FootprintOverlaps, ScanOnThreadsEqualsOneThreadAndEveryPair) {
+  mast::common::ChunkPool pool(3);
+  std::mt19937_64 rng(37);
+  std::uniform_real_distribution<double> unit(0, 1);
+  std::vector<int> order;
+  for (int c = 0; c < 8; ++c) {
+    const int n = 600 + static_cast<int>(unit(rng) * 1400);
+    TrafficScene s;
+    s.road.width = 12;
+    const double length = (0.5 + unit(rng) * 4) * n;  // dense to sparse
+    for (int i = 0; i < n; ++i) {
+      const bool car = unit(rng) < 0.7;
+      Vehicle v = at(0, length * unit(rng), car ? 4.5 : 2.0, car ? 1.8 : 0.8);
+      v.x = v.width / 2 + (12 - v.width) * unit(rng);
+      s.vehicles.push_back(v);
+    }
+    SceneContacts one, three;
+    footprint_contacts(s, order, one);
+    footprint_contacts(s, order, three, &pool);
+    const SceneContacts all = footprint_contacts_all_pairs(s);
+    ASSERT_FALSE(all.overlaps.empty()) << "scene " << c;
+    ASSERT_EQ(three.overlaps, all.overlaps) << "scene " << c;
+    ASSERT_EQ(one.overlaps, all.overlaps) << "scene " << c;
+    ASSERT_EQ(three.min_separation, all.min_separation) << "scene " << c;
+    ASSERT_EQ(three.closest_a, all.closest_a) << "scene " << c;
+    ASSERT_EQ(three.closest_b, all.closest_b) << "scene " << c;
+  }
 }
 
 TEST(FootprintOverlaps, RecordKeepsTheFirstTheDeepestAndTheClosest) {
