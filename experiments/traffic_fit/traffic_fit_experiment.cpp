@@ -11,6 +11,7 @@
 
 #include "mast/experiments/config/config_error.hpp"
 #include "mast/experiments/traffic_fit/follower_cases.hpp"
+#include "mast/experiments/traffic_fit/idm_record.hpp"
 #include "mast/experiments/traffic_fit/traffic_fit_config.hpp"
 #include "mast/experiments/traffic_fit/traffic_fit_kinds.hpp"
 #include "mast/experiments/results/progress.hpp"
@@ -120,18 +121,7 @@ class TrafficFitExperiment : public Experiment {
       io.solver = c_.solver;
       idm = fitting::calibrate_idm(followers, io);
       idm_ok = idm.success();
-      auto idm_flag = [&](int j) {
-        return idm.uncertainty.flags.empty() ? "none" : solvers::to_string(idm.uncertainty.flags[static_cast<std::size_t>(j)]);
-      };
-      out["idm"] = {{"status", std::string(solvers::to_string(idm.solve.status))},
-                    {"v0_mps", idm.parameters.v0}, {"T_s", idm.parameters.T}, {"s0_m", idm.parameters.s0},
-                    {"a_mps2", idm.parameters.a}, {"b_mps2", idm.parameters.b},
-                    {"stderr", {{"v0_mps", number_or_null(idm.stderrs(0))}, {"T_s", number_or_null(idm.stderrs(1))},
-                                {"s0_m", number_or_null(idm.stderrs(2))}, {"a_mps2", number_or_null(idm.stderrs(3))},
-                                {"b_mps2", number_or_null(idm.stderrs(4))}}},
-                    {"flags", {{"v0_mps", idm_flag(0)}, {"T_s", idm_flag(1)}, {"s0_m", idm_flag(2)},
-                               {"a_mps2", idm_flag(3)}, {"b_mps2", idm_flag(4)}}},
-                    {"evaluations", idm.total_evaluations}};
+      out["idm"] = tf::idm_record(idm);
     }
 
     std::vector<WindowResult> windows;

@@ -186,15 +186,7 @@ json fit_vehicle(const BatchConfig& c, const fitting::VehicleWindow& w) {
       r["errors"] = errors;
       return r;
     }
-    json j = {{"status", std::string(solvers::to_string(idm.solve.status))}, {"success", idm.success()}};
-    for (int k = 0; k < problems::kIdmParameters; ++k) {
-      const auto kk = static_cast<std::size_t>(k);
-      j["values"][kIdmKeysWithUnits[kk]] = idm.values(k);
-      j["stderr"][kIdmKeysWithUnits[kk]] = number_or_null(idm.stderrs(k));
-      j["flags"][kIdmKeysWithUnits[kk]] = idm.uncertainty.flags.size() > kk ? std::string(solvers::to_string(idm.uncertainty.flags[kk]))
-                                                                  : std::string("none");
-    }
-    r["idm"] = j;
+    r["idm"] = idm_record(idm);
     idm_errors(errors, "cal", ws.cal, idm.parameters);
     if (ws.has_val) idm_errors(errors, "val", ws.val, idm.parameters);
   }

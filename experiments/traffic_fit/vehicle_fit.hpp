@@ -9,12 +9,10 @@
 #include <nlohmann/json.hpp>
 
 #include "mast/experiments/traffic_fit/batch_config.hpp"
+#include "mast/experiments/traffic_fit/idm_record.hpp"
 #include "mast/problems/traffic/idm_calibration.hpp"
 
 namespace mast::experiments::traffic_fit {
-
-/// The IDM parameters v0, T, s0, a, b as the records and tables name them.
-inline constexpr const char* kIdmKeysWithUnits[problems::kIdmParameters] = {"v0_mps", "T_s", "s0_m", "a_mps2", "b_mps2"};
 
 /// The record of `w` (an entry of c.plan()): "id", "class", "set" ("fitting" or
 /// "validation", by fitting::held_out), the windows, and either "skipped" (the reason: the

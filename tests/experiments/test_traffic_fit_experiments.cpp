@@ -191,7 +191,7 @@ TEST(TrafficFitSolvers, CeresAndIpoptAgreeOnTheShippedFits) {
     EXPECT_NEAR(a["compare_solver"]["cost_main"].get<double>(), b["compare_solver"]["cost_main"].get<double>(),
                 1e-7 * a["compare_solver"]["cost_main"].get<double>());
     for (const char* p : {"v0_mps", "T_s", "s0_m", "a_mps2", "b_mps2"}) {
-      const double x = a["idm"][p].get<double>(), y = b["idm"][p].get<double>();
+      const double x = a["idm"]["values"][p].get<double>(), y = b["idm"]["values"][p].get<double>();
       EXPECT_NEAR(x, y, 1e-3 * std::max(1.0, std::abs(x))) << "IDM " << p;
     }
   }
