@@ -11,8 +11,7 @@
 
 namespace mast::experiments {
 
-std::vector<long> rank_share(long n, const SweepCommunicator& comm, const std::function<bool(long)>& done,
-                             long* skipped) {
+std::vector<long> rank_items(long n, const SweepCommunicator& comm) {
   std::vector<long> order(static_cast<std::size_t>(std::max(0L, n)));
   std::iota(order.begin(), order.end(), 0L);
   if (comm.size() > 1) {
@@ -22,13 +21,20 @@ std::vector<long> rank_share(long n, const SweepCommunicator& comm, const std::f
     });
   }
   std::vector<long> mine;
+  for (std::size_t j = static_cast<std::size_t>(comm.rank()); j < order.size(); j += static_cast<std::size_t>(comm.size()))
+    mine.push_back(order[j]);
+  std::sort(mine.begin(), mine.end());
+  return mine;
+}
+
+std::vector<long> rank_share(long n, const SweepCommunicator& comm, const std::function<bool(long)>& done,
+                             long* skipped) {
+  std::vector<long> mine;
   long before = 0;
-  for (std::size_t j = static_cast<std::size_t>(comm.rank()); j < order.size(); j += static_cast<std::size_t>(comm.size())) {
-    const long i = order[j];
+  for (long i : rank_items(n, comm)) {
     if (done(i)) ++before;
     else mine.push_back(i);
   }
-  std::sort(mine.begin(), mine.end());
   if (skipped != nullptr) *skipped = before;
   return mine;
 }

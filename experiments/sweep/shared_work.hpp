@@ -15,6 +15,10 @@
 
 namespace mast::experiments {
 
+/// This rank's items of 0..n-1 (ascending), done or not: what it runs, and what it gathers to
+/// rank 0 afterwards (so a rank only reads the records it wrote itself).
+std::vector<long> rank_items(long n, const SweepCommunicator& comm);
+
 /// This rank's share of items 0..n-1 (ascending), without those for which `done(i)` is true (committed by
 /// an earlier, killed run). `skipped`, when given, counts the share's items that were done.
 std::vector<long> rank_share(long n, const SweepCommunicator& comm, const std::function<bool(long)>& done,

@@ -200,7 +200,7 @@ SweepOutcome run_sweep(const ExperimentKinds& kinds, const SweepSpec& spec, cons
   comm.barrier();
 
   json own = json::array();
-  for (long i = comm.rank(); i < n; i += comm.size()) own.push_back(record_of(spec, points[static_cast<std::size_t>(i)], i, o.out));
+  for (long i : rank_items(n, comm)) own.push_back(record_of(spec, points[static_cast<std::size_t>(i)], i, o.out));
   const auto all = comm.gather(own.dump());
   if (comm.rank() != 0) return outcome;
   std::vector<json> records(static_cast<std::size_t>(n));

@@ -69,7 +69,7 @@ BatchOutcome run_batch(const BatchConfig& c, const BatchRunOptions& o, SweepComm
   comm.barrier();
 
   json own = json::array();
-  for (long i = comm.rank(); i < n; i += comm.size()) {
+  for (long i : rank_items(n, comm)) {
     const fs::path p = record_path(o.out, id_of(i));
     const auto text = read_file(p);
     if (!text) throw IoError("cannot read " + p.string());

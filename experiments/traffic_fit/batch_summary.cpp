@@ -1,7 +1,5 @@
 #include "mast/experiments/traffic_fit/batch_summary.hpp"
 
-#include "mast/common/text.hpp"
-
 #include <algorithm>
 #include <cmath>
 #include <functional>
@@ -169,11 +167,12 @@ BatchReport summarise_batch(const BatchConfig& c, const std::vector<fitting::Veh
       model.gains.vx_smoothing = c.fit.setup.fixed.gains.vx_smoothing;
       return model;
     };
-    auto idm_of = [&](const Population& pop) {
+    auto idm_of = [&](const Population& pop) {  // a class without an IDM fit: the pooled value
       problems::IdmParameters idm;
       Eigen::VectorXd iv = idm.vector();
       for (int k = 0; k < problems::kIdmParameters; ++k) {
-        const json& m = pop.idm[kIdmKeysWithUnits[static_cast<std::size_t>(k)]];
+        const char* key = kIdmKeysWithUnits[static_cast<std::size_t>(k)];
+        const json& m = pop.idm[key].is_number() ? pop.idm[key] : pooled.idm[key];
         if (m.is_number()) iv(k) = m.get<double>();
       }
       return problems::IdmParameters::from_vector(iv);

@@ -61,11 +61,12 @@ SumoVehicleType read_type(const ConfigTable& t) {
 // there is none.
 fs::path find_program(const std::string& name) {
   auto runnable = [](const fs::path& p) { return fs::is_regular_file(p) && ::access(p.c_str(), X_OK) == 0; };
-  if (name.find('/') != std::string::npos) return runnable(name) ? fs::path(name) : fs::path();
+  // Absolute: the programs run from the scene's folder.
+  if (name.find('/') != std::string::npos) return runnable(name) ? fs::absolute(name) : fs::path();
   const char* path = std::getenv("PATH");
   std::stringstream dirs(path ? path : "");
   for (std::string dir; std::getline(dirs, dir, ':');)
-    if (!dir.empty() && runnable(fs::path(dir) / name)) return fs::path(dir) / name;
+    if (!dir.empty() && runnable(fs::path(dir) / name)) return fs::absolute(fs::path(dir) / name);
   return {};
 }
 
@@ -134,7 +135,7 @@ SumoScene read_sumo_scene(const ConfigTable& root) {
   if (s.inflow_end > s.duration)
     t.fail("inflow_end_s", "is after the run's end (duration_s = " + shortest(s.duration) + " s)");
   s.step = t.number_or("step_s", s.step, Range{0.0, 1.0, false, true});
-  s.lateral_resolution = t.number_or("lateral_resolution_m", s.lateral_resolution, Range::positive());
+  s.lateral_resolution = t.number_or("lateral_resolution_m", s.lateral_resolution, Range::non_negative());
   if (s.lateral_resolution > s.lane_width)
     t.fail("lateral_resolution_m", "is wider than a lane (lane_width_m = " + shortest(s.lane_width) + " m)");
   s.seed = static_cast<std::uint64_t>(t.integer_or("seed", 1, Range::between(0, 2147483647)));
@@ -155,6 +156,12 @@ SumoScene read_sumo_scene(const ConfigTable& root) {
   if (const auto sumo = root.optional_table("sumo")) {
     s.car_follow_model = sumo->choice_or("car_follow_model", s.car_follow_model, {"Krauss", "IDM"});
     s.lane_change_model = sumo->choice_or("lane_change_model", s.lane_change_model, {"SL2015", "LC2013"});
+    // SUMO refuses LC2013 with sublanes, and SL2015 without them.
+    if (s.lane_change_model == "LC2013" && s.lateral_resolution > 0)
+      sumo->fail("lane_change_model", "needs [scene] lateral_resolution_m = 0 (no sublanes; it is " +
+                                          shortest(s.lateral_resolution) + " m)");
+    if (s.lane_change_model == "SL2015" && s.lateral_resolution == 0)
+      sumo->fail("lane_change_model", "needs sublanes: [scene] lateral_resolution_m > 0 (it is 0)");
     s.sumo = sumo->string_or("sumo", s.sumo);
     s.netconvert = sumo->string_or("netconvert", s.netconvert);
   }
@@ -232,8 +239,9 @@ std::vector<std::pair<std::string, std::string>> sumo_scene_files(const SumoScen
       << "    </output>\n"
       << "    <time>\n        <begin value=\"0\"/>\n        <end value=\"" << shortest(s.duration) << "\"/>\n"
       << "        <step-length value=\"" << shortest(s.step) << "\"/>\n    </time>\n"
-      << "    <processing>\n        <lateral-resolution value=\"" << shortest(s.lateral_resolution) << "\"/>\n"
-      << "    </processing>\n"
+      << (s.lateral_resolution > 0 ? "    <processing>\n        <lateral-resolution value=\"" +
+                                         shortest(s.lateral_resolution) + "\"/>\n    </processing>\n"
+                                   : std::string())
       << "    <report>\n        <no-step-log value=\"true\"/>\n        <duration-log.statistics value=\"true\"/>\n"
       << "        <xml-validation value=\"never\"/>\n    </report>\n"
       << "    <random_number>\n        <seed value=\"" << s.seed << "\"/>\n    </random_number>\n"

@@ -11,13 +11,14 @@
 //             bottleneck_start_m (600), bottleneck_length_m (200; 0: none),
 //             bottleneck_speed_mps (6), inflow_veh_per_h (1800), inflow_begin_s (0),
 //             inflow_end_s (100), duration_s (220), step_s (0.1), lateral_resolution_m (0.8:
-//             SUMO's sublane width), seed (1), margin_m (0.5: the fit's road frame has its
+//             SUMO's sublane width; 0: no sublanes, with LC2013), seed (1), margin_m (0.5: the fit's road frame has its
 //             edges this far outside SUMO's road, so a footprint touching SUMO's edge is inside)
 //   [[scene.vehicle_type]]  id, vclass ("passenger"), share (> 0, of the inflow), length_m,
 //             width_m, min_gap_m, accel_mps2, decel_mps2, tau_s, sigma (Krauss's driver
 //             imperfection, in [0, 1]), max_speed_mps, speed_deviation (relative spread of the
 //             drivers' speed factors); omitted: a car (0.7) and a motorcycle (0.3)
-//   [sumo]    car_follow_model ("Krauss" or "IDM"), lane_change_model ("SL2015"), sumo
+//   [sumo]    car_follow_model ("Krauss" or "IDM"), lane_change_model ("SL2015" with
+//             sublanes, "LC2013" without), sumo
 //             ("sumo": the binary, found on PATH), netconvert ("netconvert")
 #include <cstdint>
 #include <filesystem>

@@ -26,7 +26,8 @@ namespace {
 namespace fs = std::filesystem;
 namespace tf = traffic_fit;
 
-// A private folder for SUMO's files, removed with its contents when the run ends.
+// A private folder for SUMO's files, removed with its contents when the run ends, unless keep()
+// was called (a failed run: its logs are what the error message names).
 class ScratchFolder {
  public:
   ScratchFolder() {
@@ -35,15 +36,18 @@ class ScratchFolder {
     path_ = pattern;
   }
   ~ScratchFolder() {
+    if (keep_) return;
     std::error_code ignored;
     fs::remove_all(path_, ignored);
   }
+  void keep() { keep_ = true; }
   ScratchFolder(const ScratchFolder&) = delete;
   ScratchFolder& operator=(const ScratchFolder&) = delete;
   const fs::path& path() const { return path_; }
 
  private:
   fs::path path_;
+  bool keep_ = false;
 };
 
 std::string file_text(const fs::path& file) {
@@ -59,6 +63,8 @@ class TrafficFitSumoExperiment : public Experiment {
       : scene_(std::move(scene)), batch_(std::move(batch)) {
     inputs_ = batch_.inputs_json;
     inputs_.erase("data");
+    // The classes are SUMO's vType ids, numbered as they first appear in its output.
+    if (!batch_.class_names_given) inputs_["batch"].erase("class_names");
     inputs_["scene"] = tf::to_json(scene_);
   }
 
@@ -73,12 +79,15 @@ class TrafficFitSumoExperiment : public Experiment {
       return result;
     }
     ScratchFolder scratch;
-    const tf::SumoRun sumo = tf::run_sumo(scene_, scratch.path());
+    tf::SumoRun sumo;
     fitting::TrajectorySet set;
     try {
+      sumo = tf::run_sumo(scene_, scratch.path());
       set = fitting::read_fcd(sumo.fcd, tf::fcd_options(scene_));
-    } catch (const std::invalid_argument& e) {
-      throw std::runtime_error(std::string("SUMO's floating-car output does not read back: ") + e.what());
+    } catch (const std::exception& e) {
+      scratch.keep();
+      throw std::runtime_error(std::string("SUMO's run or its floating-car output failed (its files are kept in ") +
+                               scratch.path().string() + "): " + e.what());
     }
     set.source = "SUMO " + sumo.version + " FCD";
     tf::BatchConfig c = batch_;

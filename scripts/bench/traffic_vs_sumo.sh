@@ -4,7 +4,7 @@
 # (scripts/bench/sumo_scale_case.py): a straight one-way road 20 km x 12 m, 10,000 vehicles
 # (70 % cars 4.5 m x 1.8 m, 30 % motorcycles 2.0 m x 0.8 m), 60 s at 10 Hz. All run one after
 # the other, unniced: mast on one thread and on every core (LaneLessScaleCase/threads:1 and
-# /threads:N, N = nproc), then SUMO (single-threaded); prints the vehicle-updates per second
+# /threads:N, N = nproc capped at 2), then SUMO (single-threaded); prints the vehicle-updates per second
 # of each and the ratios of both mast rows to SUMO.
 #
 # usage: bash scripts/bench/traffic_vs_sumo.sh [BUILD_DIR]     (default: build)
@@ -24,7 +24,9 @@ fi
 work="$(mktemp -d)"
 trap 'rm -rf "$work"' EXIT
 
+# LaneLessScaleCase registers 1 and 2 threads: "every core" is 2 at most.
 cores="$(nproc)"
+if [ "$cores" -gt 2 ]; then cores=2; fi
 declare -A mast_ups
 for threads in 1 "$cores"; do
   echo "== mast: LaneLessScaleCase on $threads thread(s)"

@@ -32,6 +32,7 @@ TEST(RankShare, EveryItemOnceEvenSharesAscending) {
         EXPECT_GE(static_cast<long>(mine.size()), n / size) << "n " << n << " size " << size << " rank " << r;
         EXPECT_LE(static_cast<long>(mine.size()), n / size + 1) << "n " << n << " size " << size << " rank " << r;
         for (long i : mine) EXPECT_TRUE(seen.insert(i).second) << "item " << i << " twice";
+        EXPECT_EQ(mine, mast::experiments::rank_items(n, FixedRank(r, size)));  // what the rank gathers
       }
       EXPECT_EQ(static_cast<long>(seen.size()), n);
     }
@@ -48,6 +49,10 @@ TEST(RankShare, AlternatingCostsAreSpreadAndDoneItemsCounted) {
       EXPECT_NE(i % 10, 0) << "item " << i << " was done";
       followers[r] += i % 2;
     }
+    // The rank's items are its share and the done items it dealt itself, nothing of the other's.
+    const auto items = mast::experiments::rank_items(2000, FixedRank(r, 2));
+    EXPECT_EQ(static_cast<long>(items.size()), static_cast<long>(mine.size()) + done_before[r]);
+    EXPECT_TRUE(std::includes(items.begin(), items.end(), mine.begin(), mine.end()));
   }
   EXPECT_EQ(done_before[0] + done_before[1], 200);
   for (int r = 0; r < 2; ++r) {

@@ -50,7 +50,9 @@ TEST(TrafficFitSumo, SumosIdmDriversComeBackThroughMastsIdmCalibration) {
   ASSERT_EQ(r.code, 0) << r.out;
   const json s = summary_of(d / "out");
   const json& sumo = s["outputs"]["sumo"];
-  EXPECT_EQ(sumo["version"], "1.15.0");
+  const std::string version = sumo["version"].get<std::string>();  // "1.15.0" on Debian 12
+  EXPECT_FALSE(version.empty());
+  EXPECT_EQ(version.find_first_not_of("0123456789."), std::string::npos) << version;
   ASSERT_GT(sumo["inserted"].get<long>(), 15);
   EXPECT_EQ(sumo["inserted"], sumo["loaded"]);
   EXPECT_EQ(sumo["collisions"], 0);
@@ -110,7 +112,8 @@ TEST(TrafficFitSumo, WithoutSumoTheRunIsSkippedWithTheReason) {
   const auto r = run_mast("run " + shipped("sumo_sublane.toml").string() + " --out " + (d / "out").string() +
                           " --set sumo.sumo=mast-no-such-sumo");
   ASSERT_EQ(r.code, 0) << r.out;
-  EXPECT_NE(r.out.find("skipped: SUMO is not installed: 'mast-no-such-sumo' not found on PATH"), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("skipped: SUMO is not installed: 'mast-no-such-sumo'"), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("not found on PATH"), std::string::npos) << r.out;
   const json s = summary_of(d / "out");
   EXPECT_EQ(s["outputs"]["skipped"], true);
   EXPECT_FALSE(fs::exists(d / "out" / "vehicles.csv"));
@@ -127,6 +130,7 @@ TEST(TrafficFitSumo, ConfigErrorsNameTheKeyAndTheLimit) {
       {"scene.inflow_end_s=300", "key 'scene.inflow_end_s' = 300 is after the run's end (duration_s = 220 s)"},
       {"scene.lateral_resolution_m=5", "key 'scene.lateral_resolution_m' = 5 is wider than a lane (lane_width_m = 4 m)"},
       {"sumo.car_follow_model=\\\"EIDM\\\"", "key 'sumo.car_follow_model'"},
+      {"sumo.lane_change_model=\\\"LC2013\\\"", "key 'sumo.lane_change_model' = \"LC2013\" needs [scene] lateral_resolution_m = 0"},
       {"batch.vehicles=[1]", "key 'batch.vehicles' = [1] cannot name vehicles of a recording that is made when the run starts"},
   };
   for (const auto& c : cases) {
