@@ -92,7 +92,9 @@ struct InfluenceGraphs {
   std::vector<int> layer_y, layer_left, layer_right;
   std::vector<std::vector<Influence>> y, left, right;
   std::vector<char> free;  // 1: no path from a_0^y, drives at the preferred speed (policy)
-  std::vector<int> order_y, order_left, order_right;  // workspace: layering orders, reused
+  // Workspace of the layering orders, reused from step to step (the lateral ones only on the
+  // error path: a cycle is reported through the sorted layering).
+  std::vector<int> order_y, order_left, order_right;
 
   int size() const { return static_cast<int>(y.size()); }
   int layers_y() const;  // largest layer_y (0 when no vehicle is modelled)

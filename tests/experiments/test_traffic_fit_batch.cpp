@@ -327,6 +327,30 @@ TEST(TrafficFitBatch, AKilledRunRestartsWithNoVehicleMissing) {
   fs::remove_all(d);
 }
 
+// holdout_population = "all": every held-out vehicle is predicted by the pooled medians, and
+// the summary has no per-class populations.
+TEST(TrafficFitBatch, PooledPopulationPredictsEveryHeldOutVehicle) {
+  const fs::path d = temp_dir("pooled");
+  const fs::path cfg = write_recording(d, "holdout_population = \"all\"\n");
+  const auto r = run_mast(batch(cfg, d / "out", "--no-plot"));
+  ASSERT_EQ(r.code, 0) << r.out;
+  const json h = json::parse(slurp(d / "out" / "summary.json"))["outputs"]["holdout"];
+  EXPECT_EQ(h["by"], "all");
+  EXPECT_FALSE(h.contains("population_by_class"));
+  const auto t = mast::common::CsvTable::parse(slurp(d / "out" / "vehicles.csv"), "vehicles.csv",
+                                               {"class", "set", "status", "k_y_flag", "b_y_flag", "g_y_flag",
+                                                "idm_status", "idm_v0_mps_flag", "idm_T_s_flag",
+                                                "idm_s0_m_flag", "idm_a_mps2_flag", "idm_b_mps2_flag", "pop_from"});
+  int held = 0;
+  for (std::size_t i = 0; i < t.rows(); ++i) {
+    if (t.text_column("set")[i] != "validation") continue;
+    ++held;
+    EXPECT_EQ(t.text_column("pop_from")[i], "all") << t.at(i, "id");
+  }
+  EXPECT_GT(held, 0);
+  fs::remove_all(d);
+}
+
 TEST(TrafficFitBatch, BadConfigsNameTheKeyAndTheLimit) {
   const fs::path d = temp_dir("bad");
   const fs::path cfg = write_recording(d, "max_gap_s = -1.0\n");
