@@ -11,6 +11,7 @@
 
 #include "mast/common/text.hpp"
 #include "mast/experiments/config/config_error.hpp"
+#include "mast/experiments/results/output_directory.hpp"
 
 namespace mast::experiments::traffic_fit {
 
@@ -70,12 +71,8 @@ fs::path find_program(const std::string& name) {
   return {};
 }
 
-std::string read_text(const fs::path& file) {
-  std::ifstream in(file);
-  std::stringstream s;
-  s << in.rdbuf();
-  return s.str();
-}
+// A file's text, empty when it cannot be read (a log SUMO did not write).
+std::string read_text(const fs::path& file) { return read_file(file).value_or(""); }
 
 // The last `lines` lines of a log, for error messages.
 std::string tail(const std::string& text, int lines) {

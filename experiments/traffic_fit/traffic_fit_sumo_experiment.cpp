@@ -8,11 +8,11 @@
 #include <stdlib.h>
 
 #include <filesystem>
-#include <fstream>
 #include <sstream>
 
 #include "mast/common/text.hpp"
 #include "mast/experiments/config/config_error.hpp"
+#include "mast/experiments/results/output_directory.hpp"
 #include "mast/experiments/sweep/shared_work.hpp"
 #include "mast/experiments/traffic_fit/batch_config.hpp"
 #include "mast/experiments/traffic_fit/batch_summary.hpp"
@@ -49,13 +49,6 @@ class ScratchFolder {
   fs::path path_;
   bool keep_ = false;
 };
-
-std::string file_text(const fs::path& file) {
-  std::ifstream in(file);
-  std::stringstream s;
-  s << in.rdbuf();
-  return s.str();
-}
 
 class TrafficFitSumoExperiment : public Experiment {
  public:
@@ -132,7 +125,7 @@ class TrafficFitSumoExperiment : public Experiment {
       report = "#" + report;  // the batch's title becomes a section of this report
     result.texts = {{"report.md", head.str() + report}};
     for (const auto& [name, text] : tf::sumo_scene_files(scene_)) result.texts.emplace_back("sumo_" + name, text);
-    result.texts.emplace_back("sumo_road.net.xml", file_text(scratch.path() / "road.net.xml"));
+    result.texts.emplace_back("sumo_road.net.xml", read_file(scratch.path() / "road.net.xml").value_or(""));
     result.tables = {{"vehicles.csv", r.vehicles}, {"skipped.csv", r.skipped},
                      {"sumo_trajectories.csv", fitting::to_table(set)}};
     result.success = r.success;
