@@ -111,10 +111,17 @@ void by_source(std::vector<Influence>& list) {
 /// O(n log n) each time. A path across the road has a bounded number of vehicles, so the
 /// explicit stack stays short. False on a cycle (the caller then lets longest_path_layers
 /// report it).
-bool layers_by_search(const Lists& in, std::vector<int>& layer, std::vector<std::pair<int, std::size_t>>& stack) {
+/// With `given` (-1 or a layer per vehicle), the given layers are taken as they are and the
+/// search stops there.
+bool layers_by_search(const Lists& in, std::vector<int>& layer, std::vector<std::pair<int, std::size_t>>& stack,
+                      const std::vector<int>* given = nullptr) {
   const int n = static_cast<int>(in.size());
   constexpr int kOpen = -2;  // on the stack
-  layer.assign(static_cast<std::size_t>(n), -1);
+  if (given != nullptr) {
+    layer = *given;
+  } else {
+    layer.assign(static_cast<std::size_t>(n), -1);
+  }
   for (int root = 0; root < n; ++root) {
     if (layer[static_cast<std::size_t>(root)] >= 0) continue;
     stack.clear();
@@ -144,10 +151,11 @@ bool layers_by_search(const Lists& in, std::vector<int>& layer, std::vector<std:
 
 /// One lateral side: layers from the road edge and the tight edges (weights set later).
 void lateral_side(const TrafficScene& scene, const Lists& cone, int edge, std::vector<int>& layer,
-                  std::vector<std::vector<Influence>>& out, std::vector<int>& cached_order) {
+                  std::vector<std::vector<Influence>>& out, std::vector<int>& cached_order,
+                  const std::vector<int>* given) {
   const int n = scene.size();
   std::vector<std::pair<int, std::size_t>> stack;
-  if (!layers_by_search(cone, layer, stack)) {  // a cycle: reported with its vehicles
+  if (!layers_by_search(cone, layer, stack, given)) {  // a cycle: reported with its vehicles
     layer = edge == kLeftEdge
                 ? longest_path_layers(scene, cone, [](const Vehicle& v) { return v.left(); }, "X (left cones)", cached_order).layer
                 : longest_path_layers(scene, cone, [](const Vehicle& v) { return -v.right(); }, "X (right cones)", cached_order).layer;
@@ -208,6 +216,15 @@ void influence_graphs(const TrafficScene& scene, const ConeGraphs& cones,
     throw std::invalid_argument("influence graphs: leader_y must be finite");
   if (!(o.min_distance > 0))
     throw std::invalid_argument("influence graphs: min_distance must be > 0");
+  if (o.given != nullptr) {
+    const auto size = static_cast<std::size_t>(n);
+    if (o.given->y.size() != size || o.given->left.size() != size || o.given->right.size() != size)
+      throw std::invalid_argument("influence graphs: given layers do not match the scene's size");
+    if (o.free_vehicles == FreeVehicles::error)
+      throw std::invalid_argument("influence graphs: given layers need free_vehicles = preferred_speed");
+  }
+  const std::vector<int>* given_left = o.given != nullptr ? &o.given->left : nullptr;
+  const std::vector<int>* given_right = o.given != nullptr ? &o.given->right : nullptr;
   // The three layerings are independent: Y on the calling thread, both lateral sides on
   // another when there is a pool (for_chunks gives task 0 a chunk of its own and tasks 1-2
   // the next). Each writes only its own members, so the graphs do not depend on the threads;
@@ -238,28 +255,42 @@ void influence_graphs(const TrafficScene& scene, const ConeGraphs& cones,
       leader_visible[static_cast<std::size_t>(i)] =
           ahead_of_front >= 0 && ahead_of_front <= cone_options.range_y;
     }
-    Layering y = longest_path_layers(scene, ahead, [](const Vehicle& v) { return -v.front(); }, "Y", g.order_y);
-    g.layer_y = std::move(y.layer);
-
     // Reachability from a_0^y: through a visible leader or a reachable modelled vehicle seen,
     // settled in the topological order of the layering.
-    std::vector<char> rooted(static_cast<std::size_t>(n), 0);
-    for (int i : y.order) {
-      bool r = leader_visible[static_cast<std::size_t>(i)] != 0;
-      for (int j : ahead[static_cast<std::size_t>(i)])
-        r = r || rooted[static_cast<std::size_t>(j)];
-      rooted[static_cast<std::size_t>(i)] = r;
-      if (!r && o.free_vehicles == FreeVehicles::error && scene.vehicles[static_cast<std::size_t>(i)].modelled) {
-        const Vehicle& a = scene.vehicles[static_cast<std::size_t>(i)];
-        std::ostringstream msg;
-        msg << "influence graph Y: vehicle " << i << " (x = " << a.x << " m, y = " << a.y
-            << " m) has no path from the pseudo-leader a_0^y (Algorithm 7.2.1 assumes one): it sees "
-            << ahead[static_cast<std::size_t>(i)].size() << " vehicle(s) ahead, none of them led, and the "
-            << "pseudo-leader at y = " << o.leader_y << " m is " << o.leader_y - a.front()
-            << " m ahead of its front (range_y = " << cone_options.range_y
-            << " m); set free_vehicles = \"preferred_speed\" to let such vehicles drive alone";
-        throw std::invalid_argument(msg.str());
+    auto settle_reachability = [&](const std::vector<int>& order) {
+      std::vector<char> rooted(static_cast<std::size_t>(n), 0);
+      for (int i : order) {
+        bool r = leader_visible[static_cast<std::size_t>(i)] != 0;
+        for (int j : ahead[static_cast<std::size_t>(i)])
+          r = r || rooted[static_cast<std::size_t>(j)];
+        rooted[static_cast<std::size_t>(i)] = r;
+        if (!r && o.free_vehicles == FreeVehicles::error && scene.vehicles[static_cast<std::size_t>(i)].modelled) {
+          const Vehicle& a = scene.vehicles[static_cast<std::size_t>(i)];
+          std::ostringstream msg;
+          msg << "influence graph Y: vehicle " << i << " (x = " << a.x << " m, y = " << a.y
+              << " m) has no path from the pseudo-leader a_0^y (Algorithm 7.2.1 assumes one): it sees "
+              << ahead[static_cast<std::size_t>(i)].size() << " vehicle(s) ahead, none of them led, and the "
+              << "pseudo-leader at y = " << o.leader_y << " m is " << o.leader_y - a.front()
+              << " m ahead of its front (range_y = " << cone_options.range_y
+              << " m); set free_vehicles = \"preferred_speed\" to let such vehicles drive alone";
+          throw std::invalid_argument(msg.str());
+        }
       }
+    };
+
+    auto by_front = [](const Vehicle& v) { return -v.front(); };
+    if (o.given != nullptr) {
+      // Layers through given vehicles: no topological order is needed, and reachability is
+      // not settled (FreeVehicles::preferred_speed, checked above).
+      std::vector<std::pair<int, std::size_t>> stack;
+      if (!layers_by_search(ahead, g.layer_y, stack, &o.given->y)) {
+        longest_path_layers(scene, ahead, by_front, "Y", g.order_y);  // reports the cycle
+        MAST_UNREACHABLE("influence graphs: the layer search found a cycle the sorted layering did not");
+      }
+    } else {
+      Layering y = longest_path_layers(scene, ahead, by_front, "Y", g.order_y);
+      g.layer_y = std::move(y.layer);
+      settle_reachability(y.order);
     }
 
     for (int i = 0; i < n; ++i) {
@@ -278,8 +309,8 @@ void influence_graphs(const TrafficScene& scene, const ConeGraphs& cones,
   auto task = [&](std::size_t begin, std::size_t end) {
     for (std::size_t t = begin; t < end; ++t) {
       if (t == 0) longitudinal();
-      else if (t == 1) lateral_side(scene, cones.left, kLeftEdge, g.layer_left, g.left, g.order_left);
-      else lateral_side(scene, cones.right, kRightEdge, g.layer_right, g.right, g.order_right);
+      else if (t == 1) lateral_side(scene, cones.left, kLeftEdge, g.layer_left, g.left, g.order_left, given_left);
+      else lateral_side(scene, cones.right, kRightEdge, g.layer_right, g.right, g.order_right, given_right);
     }
   };
   if (pool != nullptr && pool->threads() > 1 && n >= 2 * kMinVehiclesPerChunk) {

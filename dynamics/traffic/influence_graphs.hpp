@@ -79,10 +79,20 @@ struct Influence {
 
 enum class FreeVehicles { error, preferred_speed };
 
+/// Layers fixed from outside, per vehicle (-1: compute it), in each graph: a road segment's
+/// halo vehicles, whose layers their own segment computes (lane_less_segments.hpp). The other
+/// vehicles get the longest-path layers over paths that stop at a given vehicle.
+struct GivenLayers {
+  std::vector<int> y, left, right;
+};
+
 struct InfluenceOptions {
   double leader_y = 0;  // m, position of a_0^y now
   FreeVehicles free_vehicles = FreeVehicles::error;
   double min_distance = 0.1;  // m, floor of the distance in the weights
+  // Optional, sized to the scene; needs FreeVehicles::preferred_speed (reachability from a_0^y
+  // is not settled through a given vehicle).
+  const GivenLayers* given = nullptr;
 };
 
 /// Per vehicle (layers for every vehicle; neighbour lists empty for unmodelled ones). Neighbour

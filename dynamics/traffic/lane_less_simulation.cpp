@@ -20,8 +20,10 @@ namespace {
   throw std::invalid_argument(msg.str());
 }
 
-void validate(const TrafficScene& scene, const std::vector<UnmodelledTrack>& tracks,
-              const LaneLessOptions& o) {
+}  // namespace
+
+void validate_lane_less(const TrafficScene& scene, const std::vector<UnmodelledTrack>& tracks,
+                        const LaneLessOptions& o) {
   validate_scene(scene);
   validate_cone_options(o.cones);
   if (!(std::isfinite(o.duration) && o.duration >= 0)) bad_option("duration", o.duration, "s must be >= 0");
@@ -46,6 +48,8 @@ void validate(const TrafficScene& scene, const std::vector<UnmodelledTrack>& tra
       if (!(tr.t[k] > tr.t[k - 1])) bad_option("track t", tr.t[k], "s must increase strictly");
   }
 }
+
+namespace {
 
 // Vehicles per chunk below which a loop stays on one thread: a chunk must outweigh waking a
 // thread (a few microseconds).
@@ -90,7 +94,7 @@ void track_state(const UnmodelledTrack& tr, double t, Vehicle& v) {
 LaneLessTrace simulate_lane_less(const TrafficScene& scene,
                                  const std::vector<UnmodelledTrack>& tracks,
                                  const LaneLessOptions& o) {
-  validate(scene, tracks, o);
+  validate_lane_less(scene, tracks, o);
   const LaneLessGains<double>& p = o.gains;
   LaneLessTrace trace;
   trace.modelled = modelled_ids(scene);

@@ -87,6 +87,11 @@ struct LaneLessTrace {
   int threads = 1;                      // threads used
 };
 
+/// Throws std::invalid_argument naming the option (or the scene's vehicle or track) that is out
+/// of range.
+void validate_lane_less(const TrafficScene& scene, const std::vector<UnmodelledTrack>& tracks,
+                        const LaneLessOptions& options);
+
 /// Throws std::invalid_argument naming the option (or the scene's vehicle) that is out of
 /// range, and the influence-graph errors of Algorithm 7.2.1 with the time they occur.
 LaneLessTrace simulate_lane_less(const TrafficScene& scene,

@@ -44,7 +44,8 @@ Triangle to_cgal(const ConeTriangle& c) {
   return Triangle(Point(c.x[0], c.y[0]), Point(c.x[1], c.y[1]), Point(c.x[2], c.y[2]));
 }
 
-double farthest_front(const TrafficScene& scene) {
+double farthest_front(const TrafficScene& scene, const ConeOptions& o) {
+  if (!std::isnan(o.cut_front)) return o.cut_front;
   double f = -std::numeric_limits<double>::infinity();
   for (const Vehicle& v : scene.vehicles) f = std::max(f, v.front());
   return f;
@@ -159,6 +160,11 @@ void validate_cone_options(const ConeOptions& o) {
   check_angle("aov_x", o.aov_x);
   check_range("range_y", o.range_y);
   check_range("range_x", o.range_x);
+  if (std::isinf(o.cut_front)) {
+    std::ostringstream msg;
+    msg << "visibility cones: cut_front = " << o.cut_front << " m must be finite (or NaN: the scene's own)";
+    throw std::invalid_argument(msg.str());
+  }
 }
 
 namespace {
@@ -201,7 +207,7 @@ ConeGraphs cone_graphs_brute_force(const TrafficScene& scene, const ConeOptions&
   const int n = scene.size();
   ConeGraphs g = empty_graphs(n);
   if (n == 0) return g;
-  const double farthest = farthest_front(scene);
+  const double farthest = farthest_front(scene, o);
   std::vector<Rectangle> rects;
   rects.reserve(static_cast<std::size_t>(n));
   for (const Vehicle& v : scene.vehicles) rects.push_back(footprint(v));
@@ -240,7 +246,7 @@ struct ConeSetup {
   double farthest, tan_y, tan_x, half_length = 0, half_width = 0, extent, margin;
 
   ConeSetup(const TrafficScene& scene, const ConeOptions& o)
-      : farthest(farthest_front(scene)), tan_y(std::tan(o.aov_y / 2)), tan_x(std::tan(o.aov_x / 2)),
+      : farthest(farthest_front(scene, o)), tan_y(std::tan(o.aov_y / 2)), tan_x(std::tan(o.aov_x / 2)),
         extent(scene.road.width) {
     for (const Vehicle& v : scene.vehicles) {
       half_length = std::max(half_length, v.length / 2);
