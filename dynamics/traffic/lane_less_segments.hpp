@@ -62,6 +62,20 @@ class SegmentLink {
   virtual std::vector<std::vector<double>> gather(const std::vector<double>& mine) = 0;
 };
 
+/// The whole road on one rank (no neighbours): the same run as simulate_lane_less under the
+/// limits above.
+class WholeRoad : public SegmentLink {
+ public:
+  int rank() const override { return 0; }
+  int ranks() const override { return 1; }
+  void exchange(const std::vector<double>&, const std::vector<double>&, std::vector<double>& from_back,
+                std::vector<double>& from_front) override {
+    from_back.clear(), from_front.clear();
+  }
+  void max_all(std::vector<double>&) override {}
+  std::vector<std::vector<double>> gather(const std::vector<double>& mine) override { return {mine}; }
+};
+
 /// What one rank exchanged over a run.
 struct SegmentTraffic {
   int rank = 0;

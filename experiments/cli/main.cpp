@@ -17,6 +17,7 @@
 #include "mast/experiments/cli/run_command.hpp"
 #include "mast/experiments/cli/suite_command.hpp"
 #include "mast/experiments/cli/sweep_command.hpp"
+#include "mast/experiments/cli/traffic_scale_command.hpp"
 #include "mast/experiments/config/config_error.hpp"
 #include "mast/experiments/registry/shipped_kinds.hpp"
 #include "mast/experiments/results/output_directory.hpp"
@@ -26,7 +27,6 @@
 namespace ex = mast::experiments;
 
 int main(int argc, char** argv) {
-  ex::set_command_line(argc, argv);  // for the provenance of every result this process writes
   ex::set_command_line(argc, argv);  // for the provenance of every result this process writes
   CLI::App app{"mast: min-max time pursuit, consensus, quadrotor tuning and lane-less traffic, "
                "posed as optimisation problems"};
@@ -67,6 +67,8 @@ int main(int argc, char** argv) {
   ex::SuiteArgs suite_args;
   suite_args.threads = cores;
   auto* suite = ex::add_suite_command(app, suite_args);
+  ex::TrafficScaleArgs traffic_scale_args;
+  auto* traffic_scale = ex::add_traffic_scale_command(app, traffic_scale_args);
 
   try {
     app.parse(argc, argv);
@@ -111,6 +113,11 @@ int main(int argc, char** argv) {
       return ex::run_sweep_command(sweep_args, kinds);
     }
     if (*suite) return ex::run_suite_command(suite_args, kinds);
+    if (*traffic_scale) {
+      traffic_scale_args.json = json;
+      traffic_scale_args.quiet = quiet;
+      return ex::run_traffic_scale_command(traffic_scale_args);
+    }
     std::cout << app.help();
     return ex::exit_ok;
   } catch (const ex::InputError& e) {

@@ -14,9 +14,10 @@
 namespace mast::experiments {
 namespace {
 
-class MpiCommunicator : public SweepCommunicator {
+/// MPI initialised for the object's life (finalised by its destructor).
+class MpiSession {
  public:
-  MpiCommunicator() {
+  MpiSession() {
     int initialised = 0;
     PMPI_Initialized(&initialised);
     if (!initialised && PMPI_Init(nullptr, nullptr) != MPI_SUCCESS) throw std::runtime_error("PMPI_Init failed");
@@ -25,27 +26,82 @@ class MpiCommunicator : public SweepCommunicator {
     PMPI_Comm_rank(MPI_COMM_WORLD, &rank_);
     PMPI_Comm_size(MPI_COMM_WORLD, &size_);
   }
-  ~MpiCommunicator() override { PMPI_Finalize(); }
+  ~MpiSession() { PMPI_Finalize(); }
+  MpiSession(const MpiSession&) = delete;
+  MpiSession& operator=(const MpiSession&) = delete;
+
+ protected:
+  int rank_ = 0, size_ = 1;
+};
+
+/// A gather of variable lengths: every rank's vector of T on rank 0 (empty elsewhere).
+template <class T>
+std::vector<std::vector<T>> gather_vectors(const std::vector<T>& mine, MPI_Datatype type, int rank, int size) {
+  int length = static_cast<int>(mine.size());
+  std::vector<int> lengths(static_cast<std::size_t>(size)), offsets(static_cast<std::size_t>(size));
+  PMPI_Gather(&length, 1, MPI_INT, lengths.data(), 1, MPI_INT, 0, MPI_COMM_WORLD);
+  int total = 0;
+  for (int r = 0; r < size; ++r) offsets[static_cast<std::size_t>(r)] = total, total += lengths[static_cast<std::size_t>(r)];
+  std::vector<T> all(static_cast<std::size_t>(rank == 0 ? total : 0));
+  PMPI_Gatherv(mine.data(), length, type, all.data(), lengths.data(), offsets.data(), type, 0, MPI_COMM_WORLD);
+  std::vector<std::vector<T>> out;
+  if (rank == 0)
+    for (int r = 0; r < size; ++r) {
+      const auto begin = all.begin() + offsets[static_cast<std::size_t>(r)];
+      out.emplace_back(begin, begin + lengths[static_cast<std::size_t>(r)]);
+    }
+  return out;
+}
+
+class MpiCommunicator : public SweepCommunicator, private MpiSession {
+ public:
   int rank() const override { return rank_; }
   int size() const override { return size_; }
   void barrier() override { PMPI_Barrier(MPI_COMM_WORLD); }
   std::vector<std::string> gather(const std::string& mine) override {
-    int length = static_cast<int>(mine.size());
-    std::vector<int> lengths(static_cast<std::size_t>(size_)), offsets(static_cast<std::size_t>(size_));
-    PMPI_Gather(&length, 1, MPI_INT, lengths.data(), 1, MPI_INT, 0, MPI_COMM_WORLD);
-    int total = 0;
-    for (int r = 0; r < size_; ++r) offsets[static_cast<std::size_t>(r)] = total, total += lengths[static_cast<std::size_t>(r)];
-    std::vector<char> all(static_cast<std::size_t>(rank_ == 0 ? total : 0));
-    PMPI_Gatherv(mine.data(), length, MPI_CHAR, all.data(), lengths.data(), offsets.data(), MPI_CHAR, 0, MPI_COMM_WORLD);
     std::vector<std::string> out;
-    if (rank_ == 0)
-      for (int r = 0; r < size_; ++r)
-        out.emplace_back(all.data() + offsets[static_cast<std::size_t>(r)], static_cast<std::size_t>(lengths[static_cast<std::size_t>(r)]));
+    for (const auto& part : gather_vectors(std::vector<char>(mine.begin(), mine.end()), MPI_CHAR, rank_, size_))
+      out.emplace_back(part.begin(), part.end());
     return out;
+  }
+};
+
+/// Neighbour exchanges by point-to-point messages (the size from a probe), reductions and
+/// gathers over MPI_COMM_WORLD.
+class MpiSegmentLink : public dynamics::traffic::SegmentLink, private MpiSession {
+ public:
+  int rank() const override { return rank_; }
+  int ranks() const override { return size_; }
+  void exchange(const std::vector<double>& to_back, const std::vector<double>& to_front,
+                std::vector<double>& from_back, std::vector<double>& from_front) override {
+    constexpr int kBackward = 1, kForward = 2;  // tags: the direction a message travels
+    const int back = rank_ > 0 ? rank_ - 1 : MPI_PROC_NULL;
+    const int front = rank_ + 1 < size_ ? rank_ + 1 : MPI_PROC_NULL;
+    MPI_Request sent[2];
+    PMPI_Isend(to_back.data(), static_cast<int>(to_back.size()), MPI_DOUBLE, back, kBackward, MPI_COMM_WORLD, &sent[0]);
+    PMPI_Isend(to_front.data(), static_cast<int>(to_front.size()), MPI_DOUBLE, front, kForward, MPI_COMM_WORLD, &sent[1]);
+    receive(back, kForward, from_back);
+    receive(front, kBackward, from_front);
+    PMPI_Waitall(2, sent, MPI_STATUSES_IGNORE);
+  }
+  void max_all(std::vector<double>& values) override {
+    PMPI_Allreduce(MPI_IN_PLACE, values.data(), static_cast<int>(values.size()), MPI_DOUBLE, MPI_MAX, MPI_COMM_WORLD);
+  }
+  std::vector<std::vector<double>> gather(const std::vector<double>& mine) override {
+    return gather_vectors(mine, MPI_DOUBLE, rank_, size_);
   }
 
  private:
-  int rank_ = 0, size_ = 1;
+  static void receive(int from, int tag, std::vector<double>& out) {
+    out.clear();
+    if (from == MPI_PROC_NULL) return;
+    MPI_Status status;
+    PMPI_Probe(from, tag, MPI_COMM_WORLD, &status);
+    int count = 0;
+    PMPI_Get_count(&status, MPI_DOUBLE, &count);
+    out.resize(static_cast<std::size_t>(count));
+    PMPI_Recv(out.data(), count, MPI_DOUBLE, from, tag, MPI_COMM_WORLD, MPI_STATUS_IGNORE);
+  }
 };
 
 }  // namespace
@@ -59,6 +115,11 @@ bool launched_by_mpi() {
 std::unique_ptr<SweepCommunicator> make_sweep_communicator() {
   if (launched_by_mpi()) return std::make_unique<MpiCommunicator>();
   return std::make_unique<SweepCommunicator>();
+}
+
+std::unique_ptr<dynamics::traffic::SegmentLink> make_segment_link() {
+  if (launched_by_mpi()) return std::make_unique<MpiSegmentLink>();
+  return std::make_unique<dynamics::traffic::WholeRoad>();
 }
 
 }  // namespace mast::experiments

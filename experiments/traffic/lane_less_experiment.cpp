@@ -13,6 +13,7 @@
 
 #include "mast/experiments/results/certificate_json.hpp"
 #include "mast/experiments/consensus/mode_family_config.hpp"
+#include "mast/experiments/traffic/overlap_json.hpp"
 #include "mast/experiments/traffic/traffic_config.hpp"
 #include "mast/experiments/traffic/traffic_kinds.hpp"
 #include "mast/problems/dwell_time/dwell_time_certificate.hpp"
@@ -38,11 +39,6 @@ double neighbour_value(const tr::Influence& e, const std::vector<tr::Vehicle>& v
   if (e.from == tr::kLeftEdge) return 0;
   if (e.from == tr::kRightEdge) return width;
   return along ? v[static_cast<std::size_t>(e.from)].y : v[static_cast<std::size_t>(e.from)].x;
-}
-
-/// [a, b] for a pair of vehicle ids, null when there is none (a < 0).
-nlohmann::json id_pair(int a, int b) {
-  return a < 0 ? nlohmann::json(nullptr) : nlohmann::json::array({a, b});
 }
 
 class LaneLessExperiment : public Experiment {
@@ -206,21 +202,12 @@ class LaneLessExperiment : public Experiment {
                       {"end_max_lateral_average_error_m", average_error},
                       {"target_layer_spacing_m", spacing},
                       {"max_off_road_m", trace.max_off_road},
-                      {"overlap_instants_checked", ov.instants},
-                      {"overlap_events", ov.events},
-                      {"first_overlap_t_s", number_or_null(ov.first_t)},
-                      {"first_overlap_pair", id_pair(ov.first_a, ov.first_b)},
-                      {"max_penetration_depth_m", ov.max_depth},
-                      {"max_penetration_t_s", number_or_null(ov.max_depth_t)},
-                      {"max_penetration_pair", id_pair(ov.max_depth_a, ov.max_depth_b)},
-                      {"min_separation_m", number_or_null(ov.min_separation)},
-                      {"min_separation_t_s", number_or_null(ov.min_separation_t)},
-                      {"min_separation_pair", id_pair(ov.min_separation_a, ov.min_separation_b)},
                       {"certificate", cert_json},
                       {"certified_dwell_time_s", number_or_null(certified)},
                       {"certificate_status", cert_status},
                       {"measured_dwell_respects_certificate",
                        !std::isfinite(certified) || !std::isfinite(min_dwell) || min_dwell >= certified}};
+    result.outputs.update(traffic::overlap_json(ov));
     result.success = true;
     result.status = trace.switches.empty() ? "simulated with a fixed graph" : "simulated with switching graphs";
     return result;

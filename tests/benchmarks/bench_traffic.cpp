@@ -39,37 +39,16 @@
 #include "mast/dynamics/traffic/influence_graphs.hpp"
 #include "mast/dynamics/traffic/lane_less_simulation.hpp"
 #include "mast/dynamics/traffic/random_traffic.hpp"
+#include "mast/dynamics/traffic/scale_case.hpp"
 
 namespace {
 
 namespace tr = mast::dynamics::traffic;
 
-constexpr double kRoadPerVehicle = 2.0;  // m: 10,000 vehicles on 20 km
-
-tr::TrafficScene dense_scene(int n) {
-  return tr::grid_scene(n, kRoadPerVehicle * n, 12, 3, tr::VehicleMix{}, 0.5, 10, 1);
-}
-
-tr::ConeOptions scale_cones() {
-  tr::ConeOptions o;
-  o.aov_y = 60 * M_PI / 180;
-  o.range_y = 30;  // m: a driver looks 30 m ahead
-  o.aov_x = 120 * M_PI / 180;
-  return o;
-}
-
-// The scale case's model: X and Y, the gains below, 10 Hz graph updates, no samples kept.
-tr::LaneLessOptions scale_options(double duration) {
-  tr::LaneLessOptions o;
-  o.cones = scale_cones();
-  o.free_vehicles = tr::FreeVehicles::preferred_speed;
-  o.gains.k_y = 1, o.gains.b_y = 1.5, o.gains.g_y = 4, o.gains.k_tilde = 0.2;
-  o.gains.k_x = 1, o.gains.b_x = 1.5, o.gains.v_y0 = 10;
-  o.duration = duration;
-  o.step = 0.1;
-  o.output_interval = 0;
-  return o;
-}
+// The scale case of dynamics/traffic/scale_case.hpp.
+tr::TrafficScene dense_scene(int n) { return tr::scale_case_scene(n); }
+tr::ConeOptions scale_cones() { return tr::scale_case_options(0).cones; }
+tr::LaneLessOptions scale_options(double duration) { return tr::scale_case_options(duration); }
 
 void ConeGraphs(benchmark::State& state) {
   const tr::TrafficScene scene = dense_scene(static_cast<int>(state.range(0)));
@@ -143,7 +122,7 @@ void InfluenceGraphs(benchmark::State& state) {
   const tr::ConeOptions cones = scale_cones();
   const tr::ConeGraphs g = tr::cone_graphs(scene, cones);
   tr::InfluenceOptions o;
-  o.leader_y = kRoadPerVehicle * state.range(0) + 10;
+  o.leader_y = tr::kScaleRoadPerVehicle * state.range(0) + 10;
   o.free_vehicles = tr::FreeVehicles::preferred_speed;
   for (auto _ : state) benchmark::DoNotOptimize(tr::influence_graphs(scene, g, cones, o));
   state.SetItemsProcessed(state.iterations() * state.range(0));
