@@ -134,8 +134,12 @@ LaneLessSegmentsResult simulate_lane_less_segments(const TrafficScene& scene, co
       unsupported(msg.str());
     }
   }
-  const double lo = cut[static_cast<std::size_t>(me)], hi = cut[static_cast<std::size_t>(me) + 1];
-  traffic.cut_back = lo, traffic.cut_front = hi, traffic.halo = halo;
+  // The cuts move at the preferred speed v_y0 (the pseudo-leader's), so traffic moving as a
+  // whole keeps its ranks and the segments stay balanced; they stay fixed when v_y0 <= 0.
+  const double cut_speed = std::max(p.v_y0, 0.0);
+  const double lo0 = cut[static_cast<std::size_t>(me)], hi0 = cut[static_cast<std::size_t>(me) + 1];
+  double lo = lo0, hi = hi0;  // at the current update
+  traffic.cut_back = lo0, traffic.cut_front = hi0, traffic.halo = halo, traffic.cut_speed = cut_speed;
 
   double leader_y0 = o.leader_y0;
   if (std::isnan(leader_y0)) {
@@ -197,15 +201,29 @@ LaneLessSegmentsResult simulate_lane_less_segments(const TrafficScene& scene, co
   };
 
   // Steps 1 and 2: migration (from the second update on) and the halo; then the local scene.
+  struct Arrival {
+    int id = 0;
+    std::array<double, 4> x{};
+    std::vector<int> sets;
+  };
+  std::vector<Arrival> arrivals;
   auto prepare = [&](double t, bool migrate) {
+    lo = lo0 + cut_speed * t, hi = hi0 + cut_speed * t;  // infinite ends stay infinite
     if (migrate) {
+      // Leavers are packed and the others compacted in place (no per-update allocation: a
+      // segment holds up to a million vehicles).
       to_back.clear(), to_front.clear();
-      std::vector<std::size_t> keep;
+      std::size_t kept = 0;
       for (std::size_t k = 0; k < owned.size(); ++k) {
         const double front = state[4 * k + 1] + scene.vehicles[static_cast<std::size_t>(owned[k])].length / 2;
         std::vector<double>* out = front < lo ? &to_back : front >= hi ? &to_front : nullptr;
         if (out == nullptr) {
-          keep.push_back(k);
+          if (kept != k) {
+            owned[kept] = owned[k];
+            std::copy_n(&state[4 * k], 4, &state[4 * kept]);
+            last_sets[kept] = std::move(last_sets[k]);
+          }
+          ++kept;
           continue;
         }
         out->push_back(owned[k]);
@@ -214,13 +232,7 @@ LaneLessSegmentsResult simulate_lane_less_segments(const TrafficScene& scene, co
         out->insert(out->end(), last_sets[k].begin(), last_sets[k].end());
       }
       link.exchange(to_back, to_front, from_back, from_front);
-      struct Arrival {
-        int id;
-        std::array<double, 4> x;
-        std::vector<int> sets;
-      };
-      std::vector<Arrival> all;
-      for (std::size_t k : keep) all.push_back({owned[k], {state[4 * k], state[4 * k + 1], state[4 * k + 2], state[4 * k + 3]}, std::move(last_sets[k])});
+      arrivals.clear();
       for (const auto* buffer : {&from_back, &from_front}) {
         for (std::size_t q = 0; q < buffer->size();) {
           Arrival a;
@@ -237,16 +249,28 @@ LaneLessSegmentsResult simulate_lane_less_segments(const TrafficScene& scene, co
                 << ") m; use fewer ranks or a shorter step";
             fail(t, msg.str());
           }
-          ++traffic.migrated_in;
-          all.push_back(std::move(a));
+          arrivals.push_back(std::move(a));
         }
       }
-      std::sort(all.begin(), all.end(), [](const Arrival& a, const Arrival& b) { return a.id < b.id; });
-      owned.clear(), state.clear(), last_sets.clear();
-      for (Arrival& a : all) {
-        owned.push_back(a.id);
-        state.insert(state.end(), a.x.begin(), a.x.end());
-        last_sets.push_back(std::move(a.sets));
+      traffic.migrated_in += static_cast<long>(arrivals.size());
+      std::sort(arrivals.begin(), arrivals.end(), [](const Arrival& a, const Arrival& b) { return a.id < b.id; });
+      // Merge the arrivals into the kept vehicles, from the back, in place.
+      const std::size_t total = kept + arrivals.size();
+      owned.resize(total), state.resize(4 * total), last_sets.resize(total);
+      std::size_t w = total, i = kept, j = arrivals.size();
+      while (j > 0) {
+        --w;
+        if (i > 0 && owned[i - 1] > arrivals[j - 1].id) {
+          --i;
+          owned[w] = owned[i];
+          std::copy_n(&state[4 * i], 4, &state[4 * w]);
+          last_sets[w] = std::move(last_sets[i]);
+        } else {
+          --j;
+          owned[w] = arrivals[j].id;
+          std::copy_n(arrivals[j].x.begin(), 4, &state[4 * w]);
+          last_sets[w] = std::move(arrivals[j].sets);
+        }
       }
     }
 
@@ -308,19 +332,26 @@ LaneLessSegmentsResult simulate_lane_less_segments(const TrafficScene& scene, co
   // Overlaps at t: each rank reports the pairs whose smaller id it owns and its scene's closest
   // pair; rank 0 merges them into the one-rank contacts.
   std::vector<int> along_road;
-  SceneContacts contacts;
+  SceneContacts contacts, merged;
+  std::vector<double> mine;
   auto check_overlaps = [&](double t) {
     footprint_contacts(local, along_road, contacts, pool.get());
-    std::vector<double> mine{contacts.min_separation,
-                             static_cast<double>(contacts.closest_a < 0 ? -1 : gid[static_cast<std::size_t>(contacts.closest_a)]),
-                             static_cast<double>(contacts.closest_b < 0 ? -1 : gid[static_cast<std::size_t>(contacts.closest_b)])};
+    if (ranks == 1) {  // the local scene is the whole road, local ids the global ones
+      trace.overlaps.add(t, contacts);
+      return;
+    }
+    mine.assign({contacts.min_separation,
+                 static_cast<double>(contacts.closest_a < 0 ? -1 : gid[static_cast<std::size_t>(contacts.closest_a)]),
+                 static_cast<double>(contacts.closest_b < 0 ? -1 : gid[static_cast<std::size_t>(contacts.closest_b)])});
     for (const FootprintOverlap& q : contacts.overlaps)
       if (static_cast<std::size_t>(row_of[static_cast<std::size_t>(q.a)]) < owned.size())
         mine.insert(mine.end(), {static_cast<double>(gid[static_cast<std::size_t>(q.a)]),
                                  static_cast<double>(gid[static_cast<std::size_t>(q.b)]), q.depth});
     const auto all = link.gather(mine);
     if (me != 0) return;
-    SceneContacts merged;
+    merged.overlaps.clear();
+    merged.min_separation = std::numeric_limits<double>::infinity();
+    merged.closest_a = merged.closest_b = -1;
     for (const auto& part : all) {
       const double sep = part[0];
       const int pa = static_cast<int>(part[1]), pb = static_cast<int>(part[2]);
@@ -337,12 +368,12 @@ LaneLessSegmentsResult simulate_lane_less_segments(const TrafficScene& scene, co
 
   // Every vehicle's state at t, gathered on rank 0.
   auto sample = [&](double t) {
-    std::vector<double> mine;
+    std::vector<double> states;
     for (std::size_t k = 0; k < owned.size(); ++k) {
-      mine.push_back(owned[k]);
-      mine.insert(mine.end(), &state[4 * k], &state[4 * k] + 4);
+      states.push_back(owned[k]);
+      states.insert(states.end(), &state[4 * k], &state[4 * k] + 4);
     }
-    const auto all = link.gather(mine);
+    const auto all = link.gather(states);
     if (me != 0) return;
     TrafficSample out{t, leader_at(t), scene.vehicles};
     for (const auto& part : all)
@@ -521,7 +552,7 @@ LaneLessSegmentsResult simulate_lane_less_segments(const TrafficScene& scene, co
   const auto traffic_parts = link.gather({double(c.rank), c.cut_back, c.cut_front, c.halo, double(c.owned_start),
                                           double(c.owned_end), double(c.migrated_in), double(c.ghosts),
                                           double(c.values_sent), double(c.messages), double(c.layer_rounds),
-                                          c.seconds, c.link_seconds});
+                                          c.seconds, c.link_seconds, c.cut_speed});
   if (me == 0) {
     trace.max_off_road = reduce[0];
     for (int i = 0; i < n; ++i) trace.modelled.push_back(i);
@@ -545,7 +576,7 @@ LaneLessSegmentsResult simulate_lane_less_segments(const TrafficScene& scene, co
       r.owned_start = static_cast<long>(v[4]), r.owned_end = static_cast<long>(v[5]);
       r.migrated_in = static_cast<long>(v[6]), r.ghosts = static_cast<long>(v[7]);
       r.values_sent = static_cast<long>(v[8]), r.messages = static_cast<long>(v[9]);
-      r.layer_rounds = static_cast<long>(v[10]), r.seconds = v[11], r.link_seconds = v[12];
+      r.layer_rounds = static_cast<long>(v[10]), r.seconds = v[11], r.link_seconds = v[12], r.cut_speed = v[13];
       result.per_rank.push_back(r);
     }
   }

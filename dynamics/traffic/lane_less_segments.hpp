@@ -3,7 +3,8 @@
 // segments along Y, one per rank, for runs larger than one machine.
 //
 // Ownership. Rank r owns the vehicles whose front lies in [c_r, c_r+1) (c_0 = -inf,
-// c_K = +inf), the cuts set at t = 0 so that each segment starts with n / K vehicles. A driver
+// c_K = +inf), the cuts set at t = 0 so that each segment starts with n / K vehicles and moving
+// at the preferred speed v_y0, so that traffic moving as a whole stays balanced. A driver
 // sees only footprints whose front is at or ahead of its own, so an owned vehicle's Y edges
 // point into its own segment or forward.
 //
@@ -79,7 +80,8 @@ class WholeRoad : public SegmentLink {
 /// What one rank exchanged over a run.
 struct SegmentTraffic {
   int rank = 0;
-  double cut_back = 0, cut_front = 0;  // m, the segment [cut_back, cut_front) of fronts
+  double cut_back = 0, cut_front = 0;  // m, the segment [cut_back, cut_front) of fronts at t = 0
+  double cut_speed = 0;            // m/s, the cuts' speed (v_y0)
   double halo = 0;                 // m, H
   long owned_start = 0, owned_end = 0;  // vehicles owned at t = 0 and at the end
   long migrated_in = 0;            // vehicles received across the cuts

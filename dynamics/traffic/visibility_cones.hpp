@@ -68,12 +68,24 @@ struct ConeOptions {
   double cut_front = std::numeric_limits<double>::quiet_NaN();
 };
 
+/// Workspace of the index over the centres sorted along the road, reused from build to build
+/// (a simulation builds at every step; allocating it each time cost page faults).
+struct SortedCentres {
+  struct Footprint {
+    double x, y, left, right, rear, front;  // m, centre and edges
+  };
+  std::vector<int> order;       // ids ascending by (centre y, id); the last build's starts the sort
+  std::vector<double> key;      // centre y by id
+  std::vector<double> y;        // centre y in `order`, for the binary search
+  std::vector<Footprint> at;    // footprints in `order`: the scan reads them in sequence
+};
+
 /// Per vehicle i: the ids of the vehicles inside its cones, along the road: ascending by
 /// (centre y, id), from every builder (the sorted index finds them in that order; sorting by
 /// id cost a fifth of a scale-case step once the ids no longer follow y).
 struct ConeGraphs {
   std::vector<std::vector<int>> ahead, left, right;
-  std::vector<int> search_order;  // workspace: the index's order, reused by the next build
+  SortedCentres search;  // workspace of the sorted index, reused by the next build
 };
 
 /// Throws std::invalid_argument naming the key, value and limit for an angle outside (0, pi)
@@ -117,7 +129,7 @@ struct ConeCandidates {
   std::vector<double> x, y;                 // centres at the rebuild
   std::vector<double> window;               // per driver x0, x1, y0, y1: the grown box
   std::vector<std::vector<int>> candidates;  // per driver, ids
-  std::vector<int> search_order;            // the sorted index's workspace
+  SortedCentres search;                     // the sorted index's workspace
   // Workspace of one call.
   std::vector<char> invalid;
 };

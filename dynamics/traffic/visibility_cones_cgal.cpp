@@ -88,9 +88,10 @@ struct PreparedCone {
   /// when one of their edge normals separates them; each margin below is a short sum of
   /// products whose rounding error is far below eps (eps is relative to the coordinates'
   /// size), so a +-1 answer is the exact one.
-  int quick(const Vehicle& v) const {
+  int quick(const Vehicle& v) const { return quick(v.left(), v.right(), v.rear(), v.front()); }
+  /// The same for the footprint [rx0, rx1] x [ry0, ry1].
+  int quick(double rx0, double rx1, double ry0, double ry1) const {
     if (degenerate) return 0;
-    const double rx0 = v.left(), rx1 = v.right(), ry0 = v.rear(), ry1 = v.front();
     double margin = std::min({xmax - rx0, rx1 - xmin, ymax - ry0, ry1 - ymin});
     if (margin < -eps) return -1;
     const double cx = (rx0 + rx1) / 2, cy = (ry0 + ry1) / 2, hx = (rx1 - rx0) / 2, hy = (ry1 - ry0) / 2;
@@ -112,6 +113,12 @@ struct PreparedCone {
 
 inline bool meets(const PreparedCone& p, const Vehicle& v) {
   const int quick = p.quick(v);
+  return quick != 0 ? quick > 0 : exact_meets(p.c, v);
+}
+
+/// The same for a footprint of the sorted index (v: the vehicle, read only for the exact test).
+inline bool meets(const PreparedCone& p, const SortedCentres::Footprint& f, const Vehicle& v) {
+  const int quick = p.quick(f.left, f.right, f.rear, f.front);
   return quick != 0 ? quick > 0 : exact_meets(p.c, v);
 }
 
@@ -267,6 +274,33 @@ struct Query {
   bool holds(double x, double y) const { return y >= y0 && y <= y1 && x >= x0 && x <= x1; }
 };
 
+/// Centres sorted along the road: a window of y is a binary search and a scan of the
+/// footprints stored in that order.
+struct SortedIndex {
+  const SortedCentres& w;
+
+  SortedIndex(const TrafficScene& scene, SortedCentres& workspace) : w(workspace) {
+    const auto n = static_cast<std::size_t>(scene.size());
+    workspace.key.resize(n);
+    for (std::size_t j = 0; j < n; ++j) workspace.key[j] = scene.vehicles[j].y;
+    sort_by_key(workspace.order, workspace.key);  // from the previous build's order when it is reused
+    workspace.y.resize(n);
+    workspace.at.resize(n);
+    for (std::size_t k = 0; k < n; ++k) {
+      const Vehicle& v = scene.vehicles[static_cast<std::size_t>(workspace.order[k])];
+      workspace.y[k] = v.y;
+      workspace.at[k] = {v.x, v.y, v.left(), v.right(), v.rear(), v.front()};
+    }
+  }
+  int id(std::size_t k) const { return w.order[k]; }
+  /// f(k) for every position k with y0 <= y[k] <= y1.
+  template <class F>
+  void scan(double y0, double y1, F f) const {
+    auto k = static_cast<std::size_t>(std::lower_bound(w.y.begin(), w.y.end(), y0) - w.y.begin());
+    for (; k < w.y.size() && w.y[k] <= y1; ++k) f(k);
+  }
+};
+
 struct DriverQueries {
   Query q[3];  // ahead, left, right (kSides)
 
@@ -292,30 +326,12 @@ struct DriverQueries {
     for (int k = 0; k < 3; ++k)
       if (q[k].holds(v.x, v.y) && meets(q[k].cone, v)) list_of(g, kSides[k], i).push_back(j);
   }
-};
-
-/// Centres sorted along the road: a window of y is a binary search and a scan.
-struct SortedIndex {
-  std::vector<double> y, x;  // centres in `order`
-  const std::vector<int>* order = nullptr;
-
-  SortedIndex(const TrafficScene& scene, std::vector<int>& cached_order) : order(&cached_order) {
-    const int n = scene.size();
-    std::vector<double> key(static_cast<std::size_t>(n));
-    for (int j = 0; j < n; ++j) key[static_cast<std::size_t>(j)] = scene.vehicles[static_cast<std::size_t>(j)].y;
-    sort_by_key(cached_order, key);  // from the previous build's order when it is reused
-    y.reserve(static_cast<std::size_t>(n));
-    x.reserve(static_cast<std::size_t>(n));
-    for (int j : cached_order) {
-      y.push_back(scene.vehicles[static_cast<std::size_t>(j)].y);
-      x.push_back(scene.vehicles[static_cast<std::size_t>(j)].x);
-    }
-  }
-  /// f(k) for every position k with y0 <= y[k] <= y1.
-  template <class F>
-  void scan(double y0, double y1, F f) const {
-    auto k = static_cast<std::size_t>(std::lower_bound(y.begin(), y.end(), y0) - y.begin());
-    for (; k < y.size() && y[k] <= y1; ++k) f(k);
+  /// The same for position k of the sorted index.
+  void test(ConeGraphs& g, int i, const SortedIndex& index, std::size_t k, const TrafficScene& scene) const {
+    const SortedCentres::Footprint& f = index.w.at[k];
+    for (int c = 0; c < 3; ++c)
+      if (q[c].holds(f.x, f.y) && meets(q[c].cone, f, scene.vehicles[static_cast<std::size_t>(index.id(k))]))
+        list_of(g, kSides[c], i).push_back(index.id(k));
   }
 };
 
@@ -361,14 +377,13 @@ void cone_graphs(const TrafficScene& scene, const ConeOptions& o, ConeSearch sea
   if (n == 0) return;
   const ConeSetup setup(scene, o);
   if (search == ConeSearch::sorted_y) {
-    const SortedIndex index(scene, g.search_order);
+    const SortedIndex index(scene, g.search);
     for_drivers(pool, n, [&](std::size_t begin, std::size_t end) {
       for (auto i = static_cast<int>(begin); i < static_cast<int>(end); ++i) {
         const DriverQueries dq(scene, i, o, setup);
         const std::array<double, 4> box = dq.union_box();  // one scan covers the three boxes
         index.scan(box[2], box[3], [&](std::size_t k) {
-          const int j = (*index.order)[k];
-          if (j != i) dq.test(g, i, j, scene.vehicles[static_cast<std::size_t>(j)]);
+          if (index.id(k) != i) dq.test(g, i, index, k, scene);
         });  // found along the road: already in the lists' order
       }
     });
@@ -469,7 +484,7 @@ void cone_graphs(const TrafficScene& scene, const ConeOptions& o, ConeCandidates
     }
     lists.window.resize(4 * static_cast<std::size_t>(n));
     lists.candidates.resize(static_cast<std::size_t>(n));
-    const SortedIndex index(scene, lists.search_order);
+    const SortedIndex index(scene, lists.search);
     for_drivers(pool, n, [&](std::size_t begin, std::size_t end) {
       for (std::size_t i = begin; i < end; ++i) {
         const DriverQueries dq(scene, static_cast<int>(i), o, setup);
@@ -479,8 +494,9 @@ void cone_graphs(const TrafficScene& scene, const ConeOptions& o, ConeCandidates
         std::vector<int>& c = lists.candidates[i];
         c.clear();
         index.scan(w[2], w[3], [&](std::size_t k) {
-          const int j = (*index.order)[k];
-          if (j != static_cast<int>(i) && index.x[k] >= w[0] && index.x[k] <= w[1]) c.push_back(j);
+          const int j = index.id(k);
+          const double x = index.w.at[k].x;
+          if (j != static_cast<int>(i) && x >= w[0] && x <= w[1]) c.push_back(j);
         });
         test_candidates(i, dq);
       }

@@ -65,6 +65,7 @@ int run_traffic_scale_command(const TrafficScaleArgs& a) {
     ranks.push_back({{"rank", t.rank},
                      {"segment_back_m", number_or_null(t.cut_back)},
                      {"segment_front_m", number_or_null(t.cut_front)},
+                     {"cut_speed_mps", t.cut_speed},
                      {"vehicles_start", t.owned_start},
                      {"vehicles_end", t.owned_end},
                      {"migrated_in", t.migrated_in},
