@@ -23,8 +23,9 @@ int shell(const std::string& cmd) {
   return WIFEXITED(status) ? WEXITSTATUS(status) : -1;
 }
 
-// 1,500 vehicles on 3 km for 3 s: vehicles cross the cuts and the graphs switch.
-const std::string kCase = " traffic-scale --vehicles 1500 --duration 3 --output-interval 0.5";
+// 1,500 vehicles on 3 km for 25 s: the graphs switch, footprints overlap (about 21,700 events)
+// and vehicles cross the cuts, which move with the traffic, on 2 and on 3 ranks.
+const std::string kCase = " traffic-scale --vehicles 1500 --duration 25 --output-interval 5";
 
 }  // namespace
 
@@ -35,10 +36,11 @@ TEST(TrafficScaleCommand, TwoAndThreeMpiRanksWriteTheOneRankTrajectories) {
   ASSERT_EQ(shell(mast + kCase + " --threads 2 --out " + one.string() + " > " + (d.path() / "one.log").string() + " 2>&1"), 0)
       << slurp(d.path() / "one.log");
   const std::string trajectories = slurp(one / "trajectories.csv");
-  EXPECT_EQ(std::count(trajectories.begin(), trajectories.end(), '\n'), 1 + 7 * 1500);  // t = 0, 0.5, ..., 3
+  EXPECT_EQ(std::count(trajectories.begin(), trajectories.end(), '\n'), 1 + 6 * 1500);  // t = 0, 5, ..., 25
   const json a = json::parse(slurp(one / "summary.json"))["outputs"];
   EXPECT_EQ(a["ranks"], 1);
   EXPECT_GT(a["graph_switches"].get<int>(), 0);
+  EXPECT_GT(a["overlap_events"].get<int>(), 0);
   for (int ranks : {2, 3}) {
     SCOPED_TRACE(std::to_string(ranks) + " ranks");
     const fs::path out = d.path() / ("mpi" + std::to_string(ranks));
