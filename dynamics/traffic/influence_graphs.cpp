@@ -308,9 +308,14 @@ void influence_graphs(const TrafficScene& scene, const ConeGraphs& cones,
   };
   auto task = [&](std::size_t begin, std::size_t end) {
     for (std::size_t t = begin; t < end; ++t) {
-      if (t == 0) longitudinal();
-      else if (t == 1) lateral_side(scene, cones.left, kLeftEdge, g.layer_left, g.left, g.order_left, given_left);
-      else lateral_side(scene, cones.right, kRightEdge, g.layer_right, g.right, g.order_right, given_right);
+      const GivenLayers* gl = o.given;
+      if (t == 0) {
+        if (gl == nullptr || gl->redo_y) longitudinal();
+      } else if (t == 1) {
+        if (gl == nullptr || gl->redo_left) lateral_side(scene, cones.left, kLeftEdge, g.layer_left, g.left, g.order_left, given_left);
+      } else if (gl == nullptr || gl->redo_right) {
+        lateral_side(scene, cones.right, kRightEdge, g.layer_right, g.right, g.order_right, given_right);
+      }
     }
   };
   if (pool != nullptr && pool->threads() > 1 && n >= 2 * kMinVehiclesPerChunk) {
@@ -318,7 +323,7 @@ void influence_graphs(const TrafficScene& scene, const ConeGraphs& cones,
   } else {
     task(0, 3);
   }
-  reweight(g, scene, o.leader_y, o.min_distance, pool);
+  if (o.weights) reweight(g, scene, o.leader_y, o.min_distance, pool);
 }
 
 namespace {

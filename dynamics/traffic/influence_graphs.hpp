@@ -84,6 +84,10 @@ enum class FreeVehicles { error, preferred_speed };
 /// vehicles get the longest-path layers over paths that stop at a given vehicle.
 struct GivenLayers {
   std::vector<int> y, left, right;
+  // Which graphs to lay out again; a false one is left as it is in the output, which must then
+  // hold that graph of the same scene and cones (a later round of the segments' iteration, in
+  // which only some given layers changed).
+  bool redo_y = true, redo_left = true, redo_right = true;
 };
 
 struct InfluenceOptions {
@@ -93,6 +97,7 @@ struct InfluenceOptions {
   // Optional, sized to the scene; needs FreeVehicles::preferred_speed (reachability from a_0^y
   // is not settled through a given vehicle).
   const GivenLayers* given = nullptr;
+  bool weights = true;  // false: every edge keeps weight 1 until reweight is called
 };
 
 /// Per vehicle (layers for every vehicle; neighbour lists empty for unmodelled ones). Neighbour

@@ -408,6 +408,8 @@ LaneLessSegmentsResult simulate_lane_less_segments(const TrafficScene& scene, co
     io.free_vehicles = o.free_vehicles;
     io.min_distance = o.min_distance;
     io.given = &given;
+    io.weights = false;  // once, after the layers have settled
+    given.redo_y = given.redo_left = given.redo_right = true;
     if (error.empty()) {
       try {
         cone_graphs(local, cone_options, ConeSearch::sorted_y, cones, pool.get());
@@ -436,15 +438,17 @@ LaneLessSegmentsResult simulate_lane_less_segments(const TrafficScene& scene, co
       pack_layers(send_back, to_back);
       pack_layers(send_front, to_front);
       link.exchange(to_back, to_front, from_back, from_front);
-      bool changed = false;
+      bool changed_in[3] = {false, false, false};  // Y, left, right
       for (std::size_t g = 0; g < ghost_local.size(); ++g) {
         const auto l = static_cast<std::size_t>(ghost_local[g]);
         const double* in = g < ghosts_back ? &from_back[3 * g] : &from_front[3 * (g - ghosts_back)];
         for (auto [list, q] : {std::pair{&given.y, 0}, {&given.left, 1}, {&given.right, 2}}) {
           const int value = static_cast<int>(in[q]);
-          if ((*list)[l] != value) (*list)[l] = value, changed = true;
+          if ((*list)[l] != value) (*list)[l] = value, changed_in[q] = true;
         }
       }
+      const bool changed = changed_in[0] || changed_in[1] || changed_in[2];
+      given.redo_y = changed_in[0], given.redo_left = changed_in[1], given.redo_right = changed_in[2];
       std::vector<double> flags{changed ? 1.0 : 0.0, error.empty() ? 0.0 : 1.0};
       link.max_all(flags);
       ++traffic.layer_rounds;
@@ -453,6 +457,7 @@ LaneLessSegmentsResult simulate_lane_less_segments(const TrafficScene& scene, co
       compute = changed;
       if (round > n + 2) throw std::logic_error("lane-less segments: the layer iteration does not settle");
     }
+    reweight(graph, local, io.leader_y, o.min_distance, pool.get());
     for (std::size_t l = 0; l < total; ++l)
       known_layers[static_cast<std::size_t>(gid[l])] = {graph.layer_y[l], graph.layer_left[l], graph.layer_right[l]};
   };
