@@ -44,10 +44,13 @@ struct Layering {
 /// is at or beyond the driver's own (front for Y, left side for the left cones, right side for
 /// the right ones), so sorting by that edge (`key`, ascending) is a topological order unless two
 /// edges tie; then, and to report a cycle, Kahn's algorithm decides.
+/// With `given` (-1 or a layer per vehicle), a given vehicle keeps its layer and its own cone
+/// is not followed.
 template <class Key>
 Layering longest_path_layers(const TrafficScene& scene, const Lists& in, Key key, const char* graph,
-                             std::vector<int>& cached_order) {
+                             std::vector<int>& cached_order, const std::vector<int>* given = nullptr) {
   const int n = scene.size();
+  auto given_layer = [&](int i) { return given != nullptr ? (*given)[static_cast<std::size_t>(i)] : -1; };
   Layering out;
   out.layer.assign(static_cast<std::size_t>(n), -1);
   std::vector<double> keys(static_cast<std::size_t>(n));
@@ -56,6 +59,10 @@ Layering longest_path_layers(const TrafficScene& scene, const Lists& in, Key key
   out.order = cached_order;
   bool sorted_ok = true;
   for (int i : out.order) {
+    if (given_layer(i) >= 0) {
+      out.layer[static_cast<std::size_t>(i)] = given_layer(i);
+      continue;
+    }
     int best = 0;
     for (int j : in[static_cast<std::size_t>(i)]) {
       const int lj = out.layer[static_cast<std::size_t>(j)];
@@ -76,15 +83,17 @@ Layering longest_path_layers(const TrafficScene& scene, const Lists& in, Key key
   std::vector<int> pending(static_cast<std::size_t>(n), 0), best(static_cast<std::size_t>(n), 0);
   Lists next(static_cast<std::size_t>(n));
   for (int i = 0; i < n; ++i) {
-    for (int j : in[static_cast<std::size_t>(i)]) {
-      next[static_cast<std::size_t>(j)].push_back(i);
-      ++pending[static_cast<std::size_t>(i)];
+    if (given_layer(i) < 0) {
+      for (int j : in[static_cast<std::size_t>(i)]) {
+        next[static_cast<std::size_t>(j)].push_back(i);
+        ++pending[static_cast<std::size_t>(i)];
+      }
     }
     if (pending[static_cast<std::size_t>(i)] == 0) out.order.push_back(i);
   }
   for (std::size_t done = 0; done < out.order.size(); ++done) {
     const int i = out.order[done];
-    out.layer[static_cast<std::size_t>(i)] = best[static_cast<std::size_t>(i)] + 1;
+    out.layer[static_cast<std::size_t>(i)] = given_layer(i) >= 0 ? given_layer(i) : best[static_cast<std::size_t>(i)] + 1;
     for (int k : next[static_cast<std::size_t>(i)]) {
       best[static_cast<std::size_t>(k)] = std::max(best[static_cast<std::size_t>(k)], out.layer[static_cast<std::size_t>(i)]);
       if (--pending[static_cast<std::size_t>(k)] == 0) out.order.push_back(k);
@@ -279,19 +288,12 @@ void influence_graphs(const TrafficScene& scene, const ConeGraphs& cones,
     };
 
     auto by_front = [](const Vehicle& v) { return -v.front(); };
-    if (o.given != nullptr) {
-      // Layers through given vehicles: no topological order is needed, and reachability is
-      // not settled (FreeVehicles::preferred_speed, checked above).
-      std::vector<std::pair<int, std::size_t>> stack;
-      if (!layers_by_search(ahead, g.layer_y, stack, &o.given->y)) {
-        longest_path_layers(scene, ahead, by_front, "Y", g.order_y);  // reports the cycle
-        MAST_UNREACHABLE("influence graphs: the layer search found a cycle the sorted layering did not");
-      }
-    } else {
-      Layering y = longest_path_layers(scene, ahead, by_front, "Y", g.order_y);
-      g.layer_y = std::move(y.layer);
-      settle_reachability(y.order);
-    }
+    // In the order along the road (the Y edges point forward, so a sort by front, kept from
+    // step to step, is a topological order); reachability is not settled through given layers
+    // (FreeVehicles::preferred_speed, checked above).
+    Layering y = longest_path_layers(scene, ahead, by_front, "Y", g.order_y, o.given != nullptr ? &o.given->y : nullptr);
+    g.layer_y = std::move(y.layer);
+    if (o.given == nullptr) settle_reachability(y.order);
 
     for (int i = 0; i < n; ++i) {
       const Vehicle& a = scene.vehicles[static_cast<std::size_t>(i)];
