@@ -4,8 +4,9 @@
 # (scripts/bench/sumo_scale_case.py): a straight one-way road 20 km x 12 m, 10,000 vehicles
 # (70 % cars 4.5 m x 1.8 m, 30 % motorcycles 2.0 m x 0.8 m), 60 s at 10 Hz. All run one after
 # the other, unniced: mast on one thread and on every core (LaneLessScaleCase/threads:1 and
-# /threads:N, N = nproc capped at 2), then SUMO (single-threaded); prints the vehicle-updates per second
-# of each and the ratios of both mast rows to SUMO.
+# /threads:N, N = nproc capped at 2), mast on 2 MPI ranks (the road cut into 2 segments, `mast
+# traffic-scale` under mpirun, with each rank's halo traffic), then SUMO (single-threaded);
+# prints the vehicle-updates per second of each and the ratios of the mast rows to SUMO.
 #
 # usage: bash scripts/bench/traffic_vs_sumo.sh [BUILD_DIR]     (default: build)
 # Installs Debian's sumo (1.15) when it is missing; builds mast_bench when it is missing.
@@ -37,6 +38,26 @@ for threads in 1 "$cores"; do
   echo "mast, $threads thread(s): ${mast_s} s, ${mast_ups[$threads]} vehicle-updates/s"
 done
 
+# The same case with the road cut into 2 segments over 2 MPI ranks (`mast traffic-scale`, the
+# scene and model of dynamics/traffic/scale_case.hpp, one thread per rank).
+ranks_ups=""
+if [ "$cores" -ge 2 ]; then
+  echo "== mast: the same case on 2 MPI ranks, the road cut into 2 segments (mast traffic-scale)"
+  OMPI_ALLOW_RUN_AS_ROOT=1 OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1 mpirun --oversubscribe -n 2 \
+    "$build/experiments/mast" traffic-scale --out "$work/ranks" --quiet
+  ranks_ups=$(/usr/bin/python3 -c "import json,sys; print(json.load(open(sys.argv[1]))['outputs']['vehicle_updates_per_s'])" "$work/ranks/summary.json")
+  /usr/bin/python3 - "$work/ranks/summary.json" <<'PY'
+import json, sys
+s = json.load(open(sys.argv[1]))["outputs"]
+print(f"mast, 2 ranks: {s['seconds']:.3g} s, {s['vehicle_updates_per_s']:.0f} vehicle-updates/s; halo {s['halo_m']:.1f} m")
+for r in s["per_rank"]:
+    print(f"  rank {r['rank']}: {r['vehicles_start']} -> {r['vehicles_end']} vehicles, {r['halo_vehicles_per_update']:.1f} halo vehicles "
+          f"and {r['bytes_sent_per_update']:.0f} bytes sent per update, {r['messages'] / max(1, s['graph_updates']):.2f} exchanges "
+          f"per update, {r['layer_rounds_per_update']:.2f} layer rounds per update, "
+          f"{100 * r['seconds_in_exchanges'] / r['seconds']:.0f} % of {r['seconds']:.3g} s in the link")
+PY
+fi
+
 echo "== SUMO: sublane model (SL2015, lateral resolution 0.8 m), 100 m edges"
 NICE="" bash "$root/scripts/bench/run_sumo_scale_case.sh" "$work/sumo" > "$work/sumo.log" 2>&1 || {
   cat "$work/sumo.log"; exit 1; }
@@ -46,3 +67,6 @@ sumo_ups=$(echo "$line" | sed -n 's/.*updates_per_s=\([0-9.]*\).*/\1/p')
 for threads in 1 "$cores"; do
   /usr/bin/python3 -c "import sys; m, s = float(sys.argv[1]), float(sys.argv[2]); print(f'ratio mast on {sys.argv[3]} thread(s) / SUMO = {m / s:.1f} (mast {m:.0f}, SUMO {s:.0f} vehicle-updates/s)')" "${mast_ups[$threads]}" "$sumo_ups" "$threads"
 done
+if [ -n "$ranks_ups" ]; then
+  /usr/bin/python3 -c "import sys; m, s = float(sys.argv[1]), float(sys.argv[2]); print(f'ratio mast on 2 ranks / SUMO = {m / s:.1f} (mast {m:.0f}, SUMO {s:.0f} vehicle-updates/s)')" "$ranks_ups" "$sumo_ups"
+fi
