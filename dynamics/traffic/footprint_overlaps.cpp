@@ -131,25 +131,38 @@ SceneContacts footprint_contacts_all_pairs(const TrafficScene& scene) {
   return out;
 }
 
+bool deeper_than(const FootprintOverlap& o, const FootprintOverlap& d) {
+  return d.a < 0 || o.depth > d.depth || (o.depth == d.depth && std::tie(o.a, o.b) < std::tie(d.a, d.b));
+}
+
+FootprintOverlap deepest_overlap(const std::vector<FootprintOverlap>& overlaps) {
+  FootprintOverlap deepest;
+  for (const FootprintOverlap& o : overlaps)
+    if (deeper_than(o, deepest)) deepest = o;
+  return deepest;
+}
+
 void OverlapRecord::add(double t, const SceneContacts& c) {
+  add(t, static_cast<long>(c.overlaps.size()), deepest_overlap(c.overlaps), c.min_separation, c.closest_a, c.closest_b);
+}
+
+void OverlapRecord::add(double t, long count, const FootprintOverlap& deepest, double separation, int closest_a,
+                        int closest_b) {
   ++instants;
-  events += static_cast<long>(c.overlaps.size());
-  const FootprintOverlap* deepest = nullptr;
-  for (const FootprintOverlap& o : c.overlaps)
-    if (deepest == nullptr || o.depth > deepest->depth) deepest = &o;
-  if (deepest != nullptr && std::isnan(first_t)) {
+  events += count;
+  if (count > 0 && std::isnan(first_t)) {
     first_t = t;
-    first_a = deepest->a, first_b = deepest->b;
+    first_a = deepest.a, first_b = deepest.b;
   }
-  if (deepest != nullptr && deepest->depth > max_depth) {
-    max_depth = deepest->depth;
+  if (count > 0 && deepest.depth > max_depth) {
+    max_depth = deepest.depth;
     max_depth_t = t;
-    max_depth_a = deepest->a, max_depth_b = deepest->b;
+    max_depth_a = deepest.a, max_depth_b = deepest.b;
   }
-  if (c.min_separation < min_separation) {
-    min_separation = c.min_separation;
+  if (separation < min_separation) {
+    min_separation = separation;
     min_separation_t = t;
-    min_separation_a = c.closest_a, min_separation_b = c.closest_b;
+    min_separation_a = closest_a, min_separation_b = closest_b;
   }
 }
 

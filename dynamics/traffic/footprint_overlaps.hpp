@@ -75,6 +75,16 @@ struct OverlapRecord {
 
   /// Adds the contacts of the scene at time t (instants in increasing t).
   void add(double t, const SceneContacts& c);
+  /// The same from a summary of the contacts: the number of overlaps, the deepest one (the
+  /// smallest (a, b) among equal depths; ignored when count is 0) and the closest pair.
+  void add(double t, long count, const FootprintOverlap& deepest, double min_separation, int closest_a,
+           int closest_b);
 };
+
+/// Whether o goes before d as the deepest: d is none (a = -1), o is deeper, or as deep with a
+/// smaller (a, b).
+bool deeper_than(const FootprintOverlap& o, const FootprintOverlap& d);
+/// The deepest of `overlaps` by deeper_than; a = -1 when there is none.
+FootprintOverlap deepest_overlap(const std::vector<FootprintOverlap>& overlaps);
 
 }  // namespace mast::dynamics::traffic

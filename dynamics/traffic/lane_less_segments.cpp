@@ -329,41 +329,42 @@ LaneLessSegmentsResult simulate_lane_less_segments(const TrafficScene& scene, co
     return beyond;
   };
 
-  // Overlaps at t: each rank reports the pairs whose smaller id it owns and its scene's closest
-  // pair; rank 0 merges them into the one-rank contacts.
+  // Overlaps at t: each rank summarises the pairs whose smaller id it owns (their number and
+  // the deepest) and its scene's closest pair; rank 0 merges the summaries into the one-rank
+  // record (a constant-size message per rank, however many pairs overlap).
   std::vector<int> along_road;
-  SceneContacts contacts, merged;
-  std::vector<double> mine;
+  SceneContacts contacts;
   auto check_overlaps = [&](double t) {
     footprint_contacts(local, along_road, contacts, pool.get());
     if (ranks == 1) {  // the local scene is the whole road, local ids the global ones
       trace.overlaps.add(t, contacts);
       return;
     }
-    mine.assign({contacts.min_separation,
-                 static_cast<double>(contacts.closest_a < 0 ? -1 : gid[static_cast<std::size_t>(contacts.closest_a)]),
-                 static_cast<double>(contacts.closest_b < 0 ? -1 : gid[static_cast<std::size_t>(contacts.closest_b)])});
-    for (const FootprintOverlap& q : contacts.overlaps)
-      if (static_cast<std::size_t>(row_of[static_cast<std::size_t>(q.a)]) < owned.size())
-        mine.insert(mine.end(), {static_cast<double>(gid[static_cast<std::size_t>(q.a)]),
-                                 static_cast<double>(gid[static_cast<std::size_t>(q.b)]), q.depth});
-    const auto all = link.gather(mine);
-    if (me != 0) return;
-    merged.overlaps.clear();
-    merged.min_separation = std::numeric_limits<double>::infinity();
-    merged.closest_a = merged.closest_b = -1;
-    for (const auto& part : all) {
-      const double sep = part[0];
-      const int pa = static_cast<int>(part[1]), pb = static_cast<int>(part[2]);
-      if (sep < merged.min_separation ||
-          (sep == merged.min_separation && std::tie(pa, pb) < std::tie(merged.closest_a, merged.closest_b)))
-        merged.min_separation = sep, merged.closest_a = pa, merged.closest_b = pb;
-      for (std::size_t q = 3; q + 2 < part.size(); q += 3)
-        merged.overlaps.push_back({static_cast<int>(part[q]), static_cast<int>(part[q + 1]), part[q + 2]});
+    long count = 0;
+    FootprintOverlap deepest;  // in global ids
+    for (const FootprintOverlap& q : contacts.overlaps) {
+      if (static_cast<std::size_t>(row_of[static_cast<std::size_t>(q.a)]) >= owned.size()) continue;
+      ++count;
+      const FootprintOverlap g{gid[static_cast<std::size_t>(q.a)], gid[static_cast<std::size_t>(q.b)], q.depth};
+      if (deeper_than(g, deepest)) deepest = g;
     }
-    std::sort(merged.overlaps.begin(), merged.overlaps.end(),
-              [](const FootprintOverlap& x, const FootprintOverlap& y) { return std::tie(x.a, x.b) < std::tie(y.a, y.b); });
-    trace.overlaps.add(t, merged);
+    auto global = [&](int local_id) { return local_id < 0 ? -1.0 : static_cast<double>(gid[static_cast<std::size_t>(local_id)]); };
+    const auto all = link.gather({static_cast<double>(count), static_cast<double>(deepest.a), static_cast<double>(deepest.b),
+                                  deepest.depth, contacts.min_separation, global(contacts.closest_a), global(contacts.closest_b)});
+    if (me != 0) return;
+    long total = 0;
+    FootprintOverlap deepest_all;
+    double separation = std::numeric_limits<double>::infinity();
+    int closest_a = -1, closest_b = -1;
+    for (const auto& part : all) {
+      total += static_cast<long>(part[0]);
+      const FootprintOverlap d{static_cast<int>(part[1]), static_cast<int>(part[2]), part[3]};
+      if (part[0] > 0 && deeper_than(d, deepest_all)) deepest_all = d;
+      const int pa = static_cast<int>(part[5]), pb = static_cast<int>(part[6]);
+      if (part[4] < separation || (part[4] == separation && std::tie(pa, pb) < std::tie(closest_a, closest_b)))
+        separation = part[4], closest_a = pa, closest_b = pb;
+    }
+    trace.overlaps.add(t, total, deepest_all, separation, closest_a, closest_b);
   };
 
   // Every vehicle's state at t, gathered on rank 0.
