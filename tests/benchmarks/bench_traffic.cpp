@@ -15,7 +15,8 @@
 // LaneLessScaleCase/threads/skin_cm: the scale case, the same as scripts/bench/sumo_scale_case.py runs
 // in SUMO: a straight one-way road 20 km x 12 m, 10,000 vehicles (70 % cars 4.5 m x 1.8 m, 30 %
 // motorcycles 2.0 m x 0.8 m), 60 s at 10 Hz, every graph rebuilt at every step. Counter
-// vehicle_updates_per_s = 10,000 x 600 / wall time of the run.
+// vehicle_updates_per_s = 10,000 x 600 / wall time of the run; cone_edges_per_driver_start and
+// _end: the cone graphs' edges per driver at t = 0 and 60 s (a second run, untimed).
 //
 // LaneLessGrowth/vehicles/threads: the scale case's density and model from 10^3 to 10^6
 // vehicles (the road 2 m per vehicle long: 2,000 km for 10^6), 5 s at 10 Hz, on 1 or 2
@@ -157,6 +158,17 @@ void LaneLessScaleCase(benchmark::State& state) {
   state.counters["min_separation_m"] = separation;
   state.counters["first_overlap_s"] = first_overlap;
   state.counters["max_penetration_m"] = depth;
+  // Edges of the cone graphs per driver at the start and at the end (outside the timing): the
+  // work of a build grows with them as the footprints pile into each other.
+  const tr::LaneLessTrace last = tr::simulate_lane_less(scene, {}, o);
+  for (const auto* at : {&last.samples.front(), &last.samples.back()}) {
+    tr::TrafficScene s = scene;
+    s.vehicles = at->vehicles;
+    const tr::ConeGraphs g = tr::cone_graphs(s, o.cones);
+    double edges = 0;
+    for (int i = 0; i < n; ++i) edges += static_cast<double>(g.ahead[i].size() + g.left[i].size() + g.right[i].size());
+    state.counters[at == &last.samples.front() ? "cone_edges_per_driver_start" : "cone_edges_per_driver_end"] = edges / n;
+  }
 }
 BENCHMARK(LaneLessScaleCase)
     ->ArgNames({"threads", "skin_cm"})
