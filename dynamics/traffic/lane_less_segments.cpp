@@ -476,12 +476,7 @@ LaneLessSegmentsResult simulate_lane_less_segments(const TrafficScene& scene, co
   };
   std::vector<double> my_switches;  // per update with changes: t, count, ids
 
-  LaneLessFrame frame;
-  frame.graphs = &graph;
-  frame.modelled = &rows;
-  frame.row_of = &row_of;
-  frame.others = &local.vehicles;
-  frame.road_width = scene.road.width;
+  const LaneLessFrame frame{&graph, &rows, &row_of, &local.vehicles, scene.road.width};
 
   const long updates = std::lround(std::ceil(o.duration / o.step - 1e-9));
   const long every = o.output_interval > 0 ? std::lround(o.output_interval / o.step) : 0;

@@ -183,12 +183,7 @@ LaneLessTrace simulate_lane_less(const TrafficScene& scene,
   trace.interval_start.push_back(0);
   if (o.keep_graphs) trace.graphs.push_back(graph);
 
-  LaneLessFrame frame;
-  frame.graphs = &graph;
-  frame.modelled = &modelled;
-  frame.row_of = &row_of;
-  frame.others = &env.now;
-  frame.road_width = scene.road.width;
+  const LaneLessFrame frame{&graph, &modelled, &row_of, &env.now, scene.road.width};
 
   for (long u = 0; u < updates; ++u) {
     const double t0 = static_cast<double>(u) * o.step;

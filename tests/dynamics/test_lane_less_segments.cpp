@@ -10,38 +10,26 @@
 #include "mast/dynamics/traffic/lane_less_segments.hpp"
 #include "mast/dynamics/traffic/random_traffic.hpp"
 #include "tests/support/has_substr.hpp"
+#include "tests/support/moving_traffic.hpp"
 #include "tests/support/thread_segment_links.hpp"
 
 using namespace mast::dynamics::traffic;
 
 namespace {
 
-/// 900 vehicles three abreast on 1,950 m with random speeds and lateral drifts: vehicles
-/// overtake, cross the cuts and switch graphs.
+/// 900 vehicles three abreast on 1,950 m at 4-16 m/s with lateral drifts: vehicles overtake,
+/// cross the cuts and switch graphs.
 TrafficScene moving_scene(std::uint64_t seed) {
-  TrafficScene s = grid_scene(900, 6.5 * 300, 12, 3, VehicleMix{}, 0.5, 10, seed);
-  std::mt19937_64 rng(seed);
-  std::uniform_real_distribution<double> unit(0, 1);
-  for (Vehicle& v : s.vehicles) {
-    v.vy = 4 + 12 * unit(rng);
-    v.vx = unit(rng) - 0.5;
-  }
-  return s;
+  mast::testing::MovingTraffic m;
+  m.speed_min = 4, m.speed_span = 12;
+  return mast::testing::moving_scene(seed, m);
 }
 
+/// 4 s, a sample every 0.5 s, one thread.
 LaneLessOptions options() {
-  LaneLessOptions o;
-  o.cones.aov_y = 60 * M_PI / 180;
-  o.cones.range_y = 30;
-  o.cones.aov_x = 120 * M_PI / 180;
-  o.free_vehicles = FreeVehicles::preferred_speed;
-  o.gains.k_y = 1, o.gains.b_y = 1.5, o.gains.g_y = 4, o.gains.k_tilde = 0.2;
-  o.gains.m = 0.2;
+  LaneLessOptions o = mast::testing::moving_options(1);
   o.duration = 4;
-  o.step = 0.1;
-  o.substeps = 2;
   o.output_interval = 0.5;
-  o.threads = 1;
   return o;
 }
 
@@ -130,10 +118,9 @@ TEST(LaneLessSegments, TwoAndThreeSegmentsGiveTheOneRankRunBitForBit) {
 
 TEST(LaneLessSegments, ThreadsInsideEachSegmentGiveTheSameRun) {
   // 2 segments of 1,500 vehicles, each on a pool of 2 threads (the pool needs 512 per rank).
-  TrafficScene scene = grid_scene(3000, 6.5 * 1000, 12, 3, VehicleMix{}, 0.5, 10, 5);
-  std::mt19937_64 rng(5);
-  std::uniform_real_distribution<double> unit(0, 1);
-  for (Vehicle& v : scene.vehicles) v.vy = 6 + 8 * unit(rng), v.vx = unit(rng) - 0.5;
+  mast::testing::MovingTraffic m;
+  m.vehicles = 3000;
+  const TrafficScene scene = mast::testing::moving_scene(5, m);
   LaneLessOptions o = options();
   o.duration = 1;
   const LaneLessTrace one = simulate_lane_less(scene, {}, o);

@@ -8,38 +8,22 @@
 #include "mast/common/chunk_pool.hpp"
 #include "mast/dynamics/traffic/lane_less_simulation.hpp"
 #include "mast/dynamics/traffic/random_traffic.hpp"
+#include "tests/support/moving_traffic.hpp"
 
 using namespace mast::dynamics::traffic;
 
 namespace {
 
-/// 900 vehicles three abreast with random speeds and lateral drifts, so the graphs switch.
+/// 900 vehicles, a tenth unmodelled.
 TrafficScene moving_scene(std::uint64_t seed) {
-  TrafficScene s = grid_scene(900, 6.5 * 300, 12, 3, VehicleMix{}, 0.5, 10, seed);
-  std::mt19937_64 rng(seed);
-  std::uniform_real_distribution<double> unit(0, 1);
-  for (Vehicle& v : s.vehicles) {
-    v.vy = 6 + 8 * unit(rng);
-    v.vx = unit(rng) - 0.5;
-    v.modelled = unit(rng) < 0.9;
-  }
-  return s;
+  mast::testing::MovingTraffic m;
+  m.modelled_share = 0.9;
+  return mast::testing::moving_scene(seed, m);
 }
 
 LaneLessOptions options(int threads) {
-  LaneLessOptions o;
-  o.cones.aov_y = 60 * M_PI / 180;
-  o.cones.range_y = 30;
-  o.cones.aov_x = 120 * M_PI / 180;
-  o.free_vehicles = FreeVehicles::preferred_speed;
-  o.gains.k_y = 1, o.gains.b_y = 1.5, o.gains.g_y = 4, o.gains.k_tilde = 0.2;
-  o.gains.m = 0.2;
-  o.duration = 2;
-  o.step = 0.1;
-  o.substeps = 2;
-  o.output_interval = 0.1;
+  LaneLessOptions o = mast::testing::moving_options(threads);
   o.keep_graphs = true;
-  o.threads = threads;
   return o;
 }
 
