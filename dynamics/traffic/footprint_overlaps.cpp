@@ -37,11 +37,9 @@ void clear(SceneContacts& out) {
   out.closest_a = out.closest_b = -1;
 }
 
-void sort_overlaps(SceneContacts& out) {
-  std::sort(out.overlaps.begin(), out.overlaps.end(), [](const FootprintOverlap& p, const FootprintOverlap& q) {
-    return std::tie(p.a, p.b) < std::tie(q.a, q.b);
-  });
-}
+bool by_pair(const FootprintOverlap& p, const FootprintOverlap& q) { return std::tie(p.a, p.b) < std::tie(q.a, q.b); }
+
+void sort_overlaps(SceneContacts& out) { std::sort(out.overlaps.begin(), out.overlaps.end(), by_pair); }
 
 }  // namespace
 
@@ -106,7 +104,7 @@ void footprint_contacts(const TrafficScene& scene, std::vector<int>& order, Scen
     const std::size_t middle = out.overlaps.size();
     out.overlaps.insert(out.overlaps.end(), part.overlaps.begin(), part.overlaps.end());
     std::inplace_merge(out.overlaps.begin(), out.overlaps.begin() + static_cast<std::ptrdiff_t>(middle), out.overlaps.end(),
-                       [](const FootprintOverlap& p, const FootprintOverlap& q) { return std::tie(p.a, p.b) < std::tie(q.a, q.b); });
+                       by_pair);
     if (part.min_separation < out.min_separation ||
         (part.min_separation == out.min_separation &&
          std::tie(part.closest_a, part.closest_b) < std::tie(out.closest_a, out.closest_b))) {

@@ -44,6 +44,14 @@ Triangle to_cgal(const ConeTriangle& c) {
   return Triangle(Point(c.x[0], c.y[0]), Point(c.x[1], c.y[1]), Point(c.x[2], c.y[2]));
 }
 
+/// The cone lists' order: along the road, by (centre y, id).
+auto along_road_less(const TrafficScene& scene) {
+  return [&scene](int a, int b) {
+    const double ya = scene.vehicles[static_cast<std::size_t>(a)].y, yb = scene.vehicles[static_cast<std::size_t>(b)].y;
+    return ya < yb || (ya == yb && a < b);
+  };
+}
+
 double farthest_front(const TrafficScene& scene, const ConeOptions& o) {
   if (!std::isnan(o.cut_front)) return o.cut_front;
   double f = -std::numeric_limits<double>::infinity();
@@ -225,10 +233,7 @@ ConeGraphs cone_graphs_brute_force(const TrafficScene& scene, const ConeOptions&
       std::vector<int>& out = list_of(g, side, i);
       for (int j = 0; j < n; ++j)
         if (j != i && CGAL::do_intersect(t, rects[static_cast<std::size_t>(j)])) out.push_back(j);
-      std::sort(out.begin(), out.end(), [&](int a, int b) {  // the lists' order (sort_along_road)
-        const double ya = scene.vehicles[static_cast<std::size_t>(a)].y, yb = scene.vehicles[static_cast<std::size_t>(b)].y;
-        return ya < yb || (ya == yb && a < b);
-      });
+      std::sort(out.begin(), out.end(), along_road_less(scene));  // the lists' order
     }
   }
   return g;
@@ -340,10 +345,7 @@ struct DriverQueries {
 // the Verlet lists' candidates are in the order of their rebuild, nearly this one, where
 // insertion sort is O(k) (it gives up for std::sort after 4 k moves).
 void sort_along_road(std::vector<int>& l, const TrafficScene& scene) {
-  auto less = [&](int a, int b) {
-    const double ya = scene.vehicles[static_cast<std::size_t>(a)].y, yb = scene.vehicles[static_cast<std::size_t>(b)].y;
-    return ya < yb || (ya == yb && a < b);
-  };
+  const auto less = along_road_less(scene);
   std::size_t moves = 0;
   const std::size_t cap = 4 * l.size();
   for (std::size_t i = 1; i < l.size() && moves <= cap; ++i) {
