@@ -22,6 +22,7 @@ namespace {
 // Vehicles per chunk below which a loop stays on one thread (as in lane_less_simulation.cpp).
 constexpr std::size_t kMinVehiclesPerChunk = 256;
 constexpr int kListEnd = INT_MIN;  // separates the Y, left and right lists of a neighbour set
+constexpr long kMaxLayerRounds = 64;  // plus twice the ranks: see the layer iteration
 
 [[noreturn]] void unsupported(const std::string& what) {
   throw std::invalid_argument("lane-less segments: " + what);
@@ -114,7 +115,9 @@ LaneLessSegmentsResult simulate_lane_less_segments(const TrafficScene& scene, co
   double max_length = 0, max_width = 0;
   for (const Vehicle& v : scene.vehicles) max_length = std::max(max_length, v.length), max_width = std::max(max_width, v.width);
   const double side_depth = std::min(o.cones.range_x, scene.road.width + max_width + 1.0);
-  const double halo = std::max(o.cones.range_y, std::tan(o.cones.aov_x / 2) * side_depth) + max_length + 1.0;
+  // The cones' reach, and at least a vehicle length so that every overlapping pair with an
+  // owned vehicle is in the local scene (centres up to 1.5 lengths apart).
+  const double halo = std::max({o.cones.range_y, std::tan(o.cones.aov_x / 2) * side_depth, max_length}) + max_length + 1.0;
   std::vector<double> fronts;
   for (const Vehicle& v : scene.vehicles) fronts.push_back(v.front());
   std::sort(fronts.begin(), fronts.end());
@@ -288,6 +291,7 @@ LaneLessSegmentsResult simulate_lane_less_segments(const TrafficScene& scene, co
     const std::vector<Record> behind = read_records(from_back), ahead = read_records(from_front);
     ghosts_back = behind.size();
     traffic.ghosts += static_cast<long>(behind.size() + ahead.size());
+    ++traffic.halo_exchanges;
 
     // Merge the three id-sorted lists (owned, ghosts behind, ghosts ahead) into the local scene.
     const std::size_t k_owned = owned.size(), total = k_owned + behind.size() + ahead.size();
@@ -456,7 +460,16 @@ LaneLessSegmentsResult simulate_lane_less_segments(const TrafficScene& scene, co
       raise_if_any(t, flags[1]);
       if (flags[0] == 0) break;
       compute = changed;
-      if (round > n + 2) throw std::logic_error("lane-less segments: the layer iteration does not settle");
+      // On an acyclic graph the rounds are bounded by the times a path crosses a cut: at most
+      // ranks along Y, and a path across the road has a bounded number of hops. Layers that
+      // keep growing mean a cycle of cone edges through vehicles on both sides of a cut
+      // (overlapping footprints with equal sides), which one rank reports as a cycle.
+      if (round + 1 >= kMaxLayerRounds + 2L * ranks) {
+        std::ostringstream msg;
+        msg << "at t = " << t << " s: lane-less segments: the layers did not settle in " << round + 1
+            << " rounds: a cycle of cone edges across a cut (overlapping footprints with equal sides)";
+        throw std::invalid_argument(msg.str());  // on every rank alike: the flags are global
+      }
     }
     reweight(graph, local, io.leader_y, o.min_distance, pool.get());
     for (std::size_t l = 0; l < total; ++l)
@@ -553,7 +566,7 @@ LaneLessSegmentsResult simulate_lane_less_segments(const TrafficScene& scene, co
   const auto traffic_parts = link.gather({double(c.rank), c.cut_back, c.cut_front, c.halo, double(c.owned_start),
                                           double(c.owned_end), double(c.migrated_in), double(c.ghosts),
                                           double(c.values_sent), double(c.messages), double(c.layer_rounds),
-                                          c.seconds, c.link_seconds, c.cut_speed});
+                                          c.seconds, c.link_seconds, c.cut_speed, double(c.halo_exchanges)});
   if (me == 0) {
     trace.max_off_road = reduce[0];
     for (int i = 0; i < n; ++i) trace.modelled.push_back(i);
@@ -578,6 +591,7 @@ LaneLessSegmentsResult simulate_lane_less_segments(const TrafficScene& scene, co
       r.migrated_in = static_cast<long>(v[6]), r.ghosts = static_cast<long>(v[7]);
       r.values_sent = static_cast<long>(v[8]), r.messages = static_cast<long>(v[9]);
       r.layer_rounds = static_cast<long>(v[10]), r.seconds = v[11], r.link_seconds = v[12], r.cut_speed = v[13];
+      r.halo_exchanges = static_cast<long>(v[14]);
       result.per_rank.push_back(r);
     }
   }

@@ -3,7 +3,7 @@
 // segments along Y, one per rank, for runs larger than one machine.
 //
 // Ownership. Rank r owns the vehicles whose front lies in [c_r, c_r+1) (c_0 = -inf,
-// c_K = +inf), the cuts set at t = 0 so that each segment starts with n / K vehicles and moving
+// c_K = +inf), the cuts set at t = 0 so that each segment starts with about n / K vehicles and moving
 // at the preferred speed v_y0, so that traffic moving as a whole stays balanced. A driver
 // sees only footprints whose front is at or ahead of its own, so an owned vehicle's Y edges
 // point into its own segment or forward.
@@ -13,7 +13,8 @@
 //     their last neighbour sets (to detect graph switches).
 //  2. Halo: each rank sends its neighbours its vehicles whose centres lie within H of the cut,
 //     H = the cones' reach along Y (range_y ahead; tan(aov_x / 2) times the side cones' depth,
-//     at most the road's width + 1 m, to each side) + the longest vehicle + 1 m. These halo
+//     at most the road's width + the widest vehicle + 1 m, to each side; at least the longest
+//     vehicle, for the overlaps) + the longest vehicle + 1 m. These halo
 //     vehicles (ghosts) complete every owned vehicle's cones and neighbours. The cones ahead
 //     are cut at the whole road's largest front (one reduction), so each cone is the
 //     one-rank triangle.
@@ -30,16 +31,19 @@
 // lists (by centre y, then id) and neighbour lists (by id) come out in the one-rank order and
 // every sum is taken in the same order: the trajectories, the graph switches and the overlap
 // record equal the one-rank run's, bit for bit (tested with 2 and 3 segments on threads and with
-// 2 MPI ranks). The smallest separation is the one-rank value whenever the closest pair is less
-// than H apart.
+// 2 and 3 MPI ranks). The smallest separation is the one-rank value whenever the closest pair is
+// less than H apart.
 //
 // Limits (std::invalid_argument naming the option, thrown on every rank alike): every vehicle
 // modelled (no tracks); a finite range_y; free_vehicles = preferred_speed (reachability from
 // a_0^y is not carried across the cuts); no fixed_graph, min_hold, keep_graphs or cone_skin, and
 // reweight_every_step (each keeps per-vehicle state of the local scene across updates); inner
 // segments at least H + the longest vehicle long at t = 0. A vehicle that crosses a whole
-// segment in one update, or leaves the road by more than its width, stops the run on every
-// rank with that vehicle named.
+// segment in one update stops the run on every rank, the rank that saw it naming it; so does a
+// footprint that leaves the road by more than the widest vehicle (the halo would no longer
+// cover its side cones), and layers that do not settle within 64 + 2 K rounds (a cycle of cone
+// edges through both sides of a cut, which one rank reports as a cycle). Graph errors name the
+// vehicles by their index in the segment's local scene.
 #include <vector>
 
 #include "mast/dynamics/traffic/lane_less_simulation.hpp"
@@ -85,7 +89,8 @@ struct SegmentTraffic {
   double halo = 0;                 // m, H
   long owned_start = 0, owned_end = 0;  // vehicles owned at t = 0 and at the end
   long migrated_in = 0;            // vehicles received across the cuts
-  long ghosts = 0;                 // halo vehicles received, summed over the updates
+  long ghosts = 0;                 // halo vehicles received, summed over the halo exchanges
+  long halo_exchanges = 0;         // one per update and one at the end
   long values_sent = 0;            // doubles sent to the neighbours (8 bytes each)
   long messages = 0;               // exchange calls (each one message per neighbour)
   long layer_rounds = 0;           // rounds of step 3, summed over the updates

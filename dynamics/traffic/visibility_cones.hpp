@@ -62,9 +62,9 @@ struct ConeOptions {
   double range_y = std::numeric_limits<double>::infinity();  // m, depth ahead, > 0
   double aov_x = 2.0943951023931953;  // rad, full angle of each side cone, in (0, pi); 120 deg
   double range_x = std::numeric_limits<double>::infinity();  // m, depth sideways, > 0
-  // m, the largest front the cones ahead are cut at (1 m beyond it); NaN: the scene's own. A
-  // segment of a road (lane_less_segments.hpp) passes the whole road's, so its cones are the
-  // whole road's triangles.
+  // m, the largest front the cones ahead are cut at (1 m beyond it), at least the scene's;
+  // NaN: the scene's own. A segment of a road (lane_less_segments.hpp) passes the whole road's,
+  // so its cones are the whole road's triangles.
   double cut_front = std::numeric_limits<double>::quiet_NaN();
 };
 

@@ -53,10 +53,15 @@ auto along_road_less(const TrafficScene& scene) {
 }
 
 double farthest_front(const TrafficScene& scene, const ConeOptions& o) {
-  if (!std::isnan(o.cut_front)) return o.cut_front;
   double f = -std::numeric_limits<double>::infinity();
   for (const Vehicle& v : scene.vehicles) f = std::max(f, v.front());
-  return f;
+  if (std::isnan(o.cut_front)) return f;
+  if (o.cut_front < f) {  // it would shorten the cones of the vehicles beyond it to 1 m
+    std::ostringstream msg;
+    msg << "visibility cones: cut_front = " << o.cut_front << " m is behind the scene's largest front, " << f << " m";
+    throw std::invalid_argument(msg.str());
+  }
+  return o.cut_front;
 }
 
 /// A cone prepared for the floating-point separating-axis test: its bounding box and its edges'

@@ -7,6 +7,7 @@
 #define OMPI_SKIP_MPICXX 1
 #define MPICH_SKIP_MPICXX 1
 #include <mpi.h>
+#include <limits>
 #include <stdexcept>
 #include <string>
 #include <vector>
@@ -35,15 +36,26 @@ class MpiSession {
 };
 
 /// A gather of variable lengths: every rank's vector of T on rank 0 (empty elsewhere).
+/// MPI counts are ints: every rank learns every length, so all of them refuse a gather that
+/// would overflow one, alike.
 template <class T>
 std::vector<std::vector<T>> gather_vectors(const std::vector<T>& mine, MPI_Datatype type, int rank, int size) {
-  int length = static_cast<int>(mine.size());
+  long long length = static_cast<long long>(mine.size());
+  std::vector<long long> all_lengths(static_cast<std::size_t>(size));
+  PMPI_Allgather(&length, 1, MPI_LONG_LONG, all_lengths.data(), 1, MPI_LONG_LONG, MPI_COMM_WORLD);
+  long long sum = 0;
+  for (long long l : all_lengths) sum += l;
+  if (sum > std::numeric_limits<int>::max())
+    throw std::length_error("MPI gather of " + std::to_string(sum) + " elements: more than an int counts");
   std::vector<int> lengths(static_cast<std::size_t>(size)), offsets(static_cast<std::size_t>(size));
-  PMPI_Gather(&length, 1, MPI_INT, lengths.data(), 1, MPI_INT, 0, MPI_COMM_WORLD);
   int total = 0;
-  for (int r = 0; r < size; ++r) offsets[static_cast<std::size_t>(r)] = total, total += lengths[static_cast<std::size_t>(r)];
+  for (int r = 0; r < size; ++r) {
+    lengths[static_cast<std::size_t>(r)] = static_cast<int>(all_lengths[static_cast<std::size_t>(r)]);
+    offsets[static_cast<std::size_t>(r)] = total, total += lengths[static_cast<std::size_t>(r)];
+  }
   std::vector<T> all(static_cast<std::size_t>(rank == 0 ? total : 0));
-  PMPI_Gatherv(mine.data(), length, type, all.data(), lengths.data(), offsets.data(), type, 0, MPI_COMM_WORLD);
+  PMPI_Gatherv(mine.data(), lengths[static_cast<std::size_t>(rank)], type, all.data(), lengths.data(), offsets.data(), type, 0,
+               MPI_COMM_WORLD);
   std::vector<std::vector<T>> out;
   if (rank == 0)
     for (int r = 0; r < size; ++r) {

@@ -44,7 +44,22 @@ int run_traffic_scale_command(const TrafficScaleArgs& a) {
   o.threads = a.threads > 0 ? a.threads : link->ranks() > 1 ? 1 : 0;
   const tr::TrafficScene scene = tr::scale_case_scene(a.vehicles, a.road_per_vehicle, static_cast<std::uint64_t>(a.seed));
   const std::filesystem::path out = a.out.empty() ? std::filesystem::path("results") / "traffic_scale" : std::filesystem::path(a.out);
-  if (link->rank() == 0) std::filesystem::create_directories(out);  // unwritable: fail before the run
+  // An unwritable folder fails before the run, on every rank (the others would otherwise wait
+  // for rank 0 in the first exchange).
+  std::vector<double> unwritable{0};
+  std::string why;
+  if (link->rank() == 0) {
+    try {
+      std::filesystem::create_directories(out);
+    } catch (const std::filesystem::filesystem_error& e) {
+      unwritable[0] = 1, why = e.what();
+    }
+  }
+  link->max_all(unwritable);
+  if (unwritable[0] > 0) {
+    if (link->rank() == 0) throw IoError("traffic-scale: cannot create the output folder " + out.string() + ": " + why);
+    return exit_io;
+  }
 
   const auto start = std::chrono::steady_clock::now();
   const tr::LaneLessSegmentsResult r = tr::simulate_lane_less_segments(scene, o, *link);
@@ -69,7 +84,7 @@ int run_traffic_scale_command(const TrafficScaleArgs& a) {
                      {"vehicles_start", t.owned_start},
                      {"vehicles_end", t.owned_end},
                      {"migrated_in", t.migrated_in},
-                     {"halo_vehicles_per_update", static_cast<double>(t.ghosts) / updates},
+                     {"halo_vehicles_per_update", static_cast<double>(t.ghosts) / static_cast<double>(std::max(1L, t.halo_exchanges))},
                      {"bytes_sent_per_update", 8.0 * static_cast<double>(t.values_sent) / updates},
                      {"messages", t.messages},
                      {"layer_rounds_per_update", static_cast<double>(t.layer_rounds) / updates},

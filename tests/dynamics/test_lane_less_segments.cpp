@@ -9,6 +9,7 @@
 
 #include "mast/dynamics/traffic/lane_less_segments.hpp"
 #include "mast/dynamics/traffic/random_traffic.hpp"
+#include "tests/support/error_of.hpp"
 #include "tests/support/has_substr.hpp"
 #include "tests/support/moving_traffic.hpp"
 #include "tests/support/thread_segment_links.hpp"
@@ -174,4 +175,24 @@ TEST(LaneLessSegments, AVehicleThatJumpsAWholeSegmentStopsEveryRank) {
     named += e.find("vehicle 0 (front at y = ") != std::string::npos && e.find("crossed a whole segment") != std::string::npos;
   }
   EXPECT_EQ(named, 1);  // the rank that received it names it; the others say another rank failed
+}
+
+TEST(LaneLessSegments, ACycleAcrossACutIsAnErrorOnEveryRankAsOnOne) {
+  // Two cars side by side in x (the same left and right sides), overlapping along the road with
+  // the cut between their fronts: each sees the other in its side cones. One rank reports the
+  // cycle; two ranks hold each other's car as a halo vehicle and would raise its layers for ever.
+  TrafficScene scene;
+  for (double y : {0.0, 1.0}) {
+    Vehicle v;
+    v.x = 6, v.y = y, v.vy = 10;
+    scene.vehicles.push_back(v);
+  }
+  LaneLessOptions o = options();
+  const std::string one = mast::testing::error_of([&] { simulate_lane_less(scene, {}, o); });
+  EXPECT_PRED_FORMAT2(mast::testing::HasSubstr, one, "lie on a cycle of cone edges");
+  const SegmentRun run = run_segments(scene, o, 2);
+  for (const std::string& e : run.errors) {
+    EXPECT_PRED_FORMAT2(mast::testing::HasSubstr, e, "the layers did not settle in 68 rounds");
+    EXPECT_PRED_FORMAT2(mast::testing::HasSubstr, e, "a cycle of cone edges across a cut");
+  }
 }

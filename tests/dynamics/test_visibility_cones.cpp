@@ -170,4 +170,14 @@ TEST(VisibilityCones, BadInputFailsWithTheQuantityAndTheLimit) {
   EXPECT_NE(outside.find("outside the road"), std::string::npos) << outside;
   s.road.width = 0;
   EXPECT_NE(mast::testing::error_of([&] { cone_graphs(s, o); }).find("road width = 0"), std::string::npos);
+  s.road.width = 12;
+  s.vehicles[0].x = 6;
+  // cut_front (a road segment's whole-road front) may not lie behind the scene's own front.
+  o.cut_front = 1;  // the vehicle's front is at 2.25 m
+  EXPECT_NE(mast::testing::error_of([&] { cone_graphs(s, o); }).find("cut_front = 1 m is behind the scene's largest front, 2.25 m"),
+            std::string::npos);
+  o.cut_front = std::numeric_limits<double>::infinity();
+  EXPECT_NE(mast::testing::error_of([&] { cone_graphs(s, o); }).find("cut_front = inf m must be finite"), std::string::npos);
+  o.cut_front = 2.25;
+  EXPECT_EQ(cone_graphs(s, o).ahead.size(), 1u);
 }

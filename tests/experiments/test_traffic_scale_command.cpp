@@ -74,6 +74,21 @@ TEST(TrafficScaleCommand, TwoAndThreeMpiRanksWriteTheOneRankTrajectories) {
   }
 }
 
+TEST(TrafficScaleCommand, AnUnwritableFolderStopsEveryRankBeforeTheRun) {
+  // Only rank 0 writes; the others must not wait for it in the first exchange (timeout: a hang
+  // fails the test instead of the CI job).
+  mast::testing::ScratchDirectory d;
+  const fs::path blocker = d.write("file", "a file, not a folder");
+  const fs::path log = d.path() / "mpi.log";
+  const int code = shell("OMPI_ALLOW_RUN_AS_ROOT=1 OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1 "
+                         "ASAN_OPTIONS=${ASAN_OPTIONS:+$ASAN_OPTIONS:}detect_leaks=0 timeout 120 mpirun --oversubscribe -n 2 " +
+                         std::string(MAST_BINARY) + " traffic-scale --vehicles 600 --duration 1 --out " +
+                         (blocker / "out").string() + " > " + log.string() + " 2>&1");
+  EXPECT_NE(code, 0) << slurp(log);
+  EXPECT_NE(code, 124) << "timed out: " << slurp(log);
+  EXPECT_PRED_FORMAT2(mast::testing::HasSubstr, slurp(log), "cannot create the output folder");
+}
+
 TEST(TrafficScaleCommand, BadInputIsRefusedBeforeTheRun) {
   const auto interval = mast::testing::run_mast("traffic-scale --vehicles 100 --output-interval 0.15 --out /nonexistent/x");
   EXPECT_EQ(interval.code, 2) << interval.out;
