@@ -264,11 +264,17 @@ void influence_graphs(const TrafficScene& scene, const ConeGraphs& cones,
       leader_visible[static_cast<std::size_t>(i)] =
           ahead_of_front >= 0 && ahead_of_front <= cone_options.range_y;
     }
+    auto by_front = [](const Vehicle& v) { return -v.front(); };
+    // In the order along the road (the Y edges point forward, so a sort by front, kept from
+    // step to step, is a topological order); reachability is not settled through given layers
+    // (FreeVehicles::preferred_speed, checked above).
+    Layering y = longest_path_layers(scene, ahead, by_front, "Y", g.order_y, o.given != nullptr ? &o.given->y : nullptr);
+    g.layer_y = std::move(y.layer);
     // Reachability from a_0^y: through a visible leader or a reachable modelled vehicle seen,
     // settled in the topological order of the layering.
-    auto settle_reachability = [&](const std::vector<int>& order) {
+    if (o.given == nullptr) {
       std::vector<char> rooted(static_cast<std::size_t>(n), 0);
-      for (int i : order) {
+      for (int i : y.order) {
         bool r = leader_visible[static_cast<std::size_t>(i)] != 0;
         for (int j : ahead[static_cast<std::size_t>(i)])
           r = r || rooted[static_cast<std::size_t>(j)];
@@ -285,15 +291,7 @@ void influence_graphs(const TrafficScene& scene, const ConeGraphs& cones,
           throw std::invalid_argument(msg.str());
         }
       }
-    };
-
-    auto by_front = [](const Vehicle& v) { return -v.front(); };
-    // In the order along the road (the Y edges point forward, so a sort by front, kept from
-    // step to step, is a topological order); reachability is not settled through given layers
-    // (FreeVehicles::preferred_speed, checked above).
-    Layering y = longest_path_layers(scene, ahead, by_front, "Y", g.order_y, o.given != nullptr ? &o.given->y : nullptr);
-    g.layer_y = std::move(y.layer);
-    if (o.given == nullptr) settle_reachability(y.order);
+    }
 
     for (int i = 0; i < n; ++i) {
       const Vehicle& a = scene.vehicles[static_cast<std::size_t>(i)];
