@@ -7,14 +7,12 @@
 #include <utility>
 
 #include "mast/common/chunk_pool.hpp"
+#include "mast/dynamics/traffic/vehicle_chunks.hpp"
 #include "mast/dynamics/traffic/sorted_order.hpp"
 
 namespace mast::dynamics::traffic {
 
 namespace {
-
-// Vehicles per chunk below which the scan stays on one thread.
-constexpr std::size_t kMinVehiclesPerChunk = 256;
 
 /// Takes pair (a, b) into `out`: an overlap when both gaps are negative, and the closest pair
 /// (ties: the smallest ids).

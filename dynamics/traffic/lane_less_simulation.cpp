@@ -7,8 +7,8 @@
 #include <stdexcept>
 
 #include "mast/common/chunk_pool.hpp"
+#include "mast/dynamics/traffic/vehicle_chunks.hpp"
 #include "mast/dynamics/integrators/rk4.hpp"
-
 
 namespace mast::dynamics::traffic {
 
@@ -49,11 +49,21 @@ void validate_lane_less(const TrafficScene& scene, const std::vector<UnmodelledT
   }
 }
 
-namespace {
+double initial_leader_y(const TrafficScene& scene, const LaneLessOptions& o) {
+  if (!std::isnan(o.leader_y0)) return o.leader_y0;
+  double foremost = -std::numeric_limits<double>::infinity();
+  for (const Vehicle& v : scene.vehicles)
+    if (v.modelled) foremost = std::max(foremost, v.y);
+  if (foremost == -std::numeric_limits<double>::infinity()) foremost = 0;
+  return foremost + o.gains.g_y + o.gains.k_tilde * o.gains.v_y0;
+}
 
-// Vehicles per chunk below which a loop stays on one thread: a chunk must outweigh waking a
-// thread (a few microseconds).
-constexpr std::size_t kMinVehiclesPerChunk = 256;
+LaneLessUpdates lane_less_updates(const LaneLessOptions& o) {
+  return {std::lround(std::ceil(o.duration / o.step - 1e-9)),
+          o.output_interval > 0 ? std::lround(o.output_interval / o.step) : 0};
+}
+
+namespace {
 
 struct Environment {
   std::vector<Vehicle> now;                  // every vehicle; unmodelled entries are moved
@@ -103,12 +113,7 @@ LaneLessTrace simulate_lane_less(const TrafficScene& scene,
   std::vector<int> row_of(static_cast<std::size_t>(scene.size()), -1);
   for (Eigen::Index r = 0; r < k; ++r) row_of[static_cast<std::size_t>(modelled[static_cast<std::size_t>(r)])] = static_cast<int>(r);
 
-  double leader_y0 = o.leader_y0;
-  if (std::isnan(leader_y0)) {
-    double foremost = -std::numeric_limits<double>::infinity();
-    for (int id : modelled) foremost = std::max(foremost, scene.vehicles[static_cast<std::size_t>(id)].y);
-    leader_y0 = (k > 0 ? foremost : 0.0) + p.g_y + p.k_tilde * p.v_y0;
-  }
+  const double leader_y0 = initial_leader_y(scene, o);
   auto leader_at = [&](double t) { return leader_y0 + p.v_y0 * t; };
 
   Environment env;
@@ -171,8 +176,8 @@ LaneLessTrace simulate_lane_less(const TrafficScene& scene,
     }
   };
 
-  const long updates = std::lround(std::ceil(o.duration / o.step - 1e-9));
-  const long every = o.output_interval > 0 ? std::lround(o.output_interval / o.step) : 0;
+  const LaneLessUpdates counts = lane_less_updates(o);
+  const long updates = counts.updates, every = counts.every;
   sync(0);
   sample(0);
   check_overlaps(0);

@@ -92,6 +92,18 @@ struct LaneLessTrace {
 void validate_lane_less(const TrafficScene& scene, const std::vector<UnmodelledTrack>& tracks,
                         const LaneLessOptions& options);
 
+/// a_0^y, the pseudo-leader at t = 0: options.leader_y0, or where that is NaN, g_y + k~ v_y0
+/// ahead of the foremost modelled vehicle (ahead of y = 0 when none is modelled).
+double initial_leader_y(const TrafficScene& scene, const LaneLessOptions& options);
+
+/// The graph updates of a run (duration / step, rounded up) and the updates from one sample to
+/// the next (0: the first and last state only).
+struct LaneLessUpdates {
+  long updates = 0;
+  long every = 0;
+};
+LaneLessUpdates lane_less_updates(const LaneLessOptions& options);
+
 /// Throws std::invalid_argument naming the option (or the scene's vehicle) that is out of
 /// range, and the influence-graph errors of Algorithm 7.2.1 with the time they occur.
 LaneLessTrace simulate_lane_less(const TrafficScene& scene,

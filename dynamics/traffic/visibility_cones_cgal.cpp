@@ -18,6 +18,7 @@
 
 #include "mast/common/assert.hpp"
 #include "mast/common/chunk_pool.hpp"
+#include "mast/dynamics/traffic/vehicle_chunks.hpp"
 #include "mast/dynamics/traffic/sorted_order.hpp"
 #include "mast/dynamics/traffic/visibility_cones.hpp"
 
@@ -246,12 +247,9 @@ ConeGraphs cone_graphs_brute_force(const TrafficScene& scene, const ConeOptions&
 
 namespace {
 
-// Drivers per chunk below which a loop stays on one thread (a chunk must outweigh waking one).
-constexpr std::size_t kMinDriversPerChunk = 256;
-
 void for_drivers(common::ChunkPool* pool, int n, const std::function<void(std::size_t, std::size_t)>& body) {
   if (pool != nullptr) {
-    pool->for_chunks(static_cast<std::size_t>(n), kMinDriversPerChunk, body);
+    pool->for_chunks(static_cast<std::size_t>(n), kMinVehiclesPerChunk, body);
   } else {
     body(0, static_cast<std::size_t>(n));
   }

@@ -48,6 +48,14 @@ struct DwellTimeBisectionResult {
   bool cut_short = false;
 };
 
+/// The describe of a Test that carries the solver's `message` and the LMI's `margin`.
+template <class Test>
+std::string message_and_margin(const Test& t) {
+  std::ostringstream m;
+  m << t.message << ", margin " << t.margin;
+  return m.str();
+}
+
 /// test(T) returns a Test with a bool `certified`; describe(Test) says why the last failed, for
 /// the message of the std::runtime_error thrown when no doubling of the upper bound certifies.
 template <class Test>

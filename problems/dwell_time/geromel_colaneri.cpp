@@ -245,11 +245,7 @@ GeromelColaneriBound geromel_colaneri_bound(const std::vector<Eigen::MatrixXd>& 
   // constant; either is doubled until certified. (Computing the Morse bound here would cost
   // seconds; one LMI solve costs about a millisecond for small modes.)
   const auto b = bisection_settings(o, "Geromel-Colaneri", slowest_time_constant(modes));
-  auto r = bisect_dwell_time<GeromelColaneriTest>(b, test, [](const GeromelColaneriTest& t) {
-    std::ostringstream m;
-    m << t.message << ", margin " << t.margin;
-    return m.str();
-  });
+  auto r = bisect_dwell_time<GeromelColaneriTest>(b, test, message_and_margin<GeromelColaneriTest>);
   out.dwell_time = r.certified;
   out.uncertified_below = r.uncertified_below;
   out.cut_short = r.cut_short;

@@ -222,11 +222,7 @@ PolynomialLyapunovBound polynomial_lyapunov_bound(const std::vector<Eigen::Matri
   };
   const auto b = bisection_settings(o, "polynomial Lyapunov bound of degree " + std::to_string(2 * half_degree),
                                     slowest_time_constant(modes));
-  auto r = bisect_dwell_time<PolynomialLyapunovTest>(b, test, [](const PolynomialLyapunovTest& t) {
-    std::ostringstream m;
-    m << t.message << ", margin " << t.margin;
-    return m.str();
-  });
+  auto r = bisect_dwell_time<PolynomialLyapunovTest>(b, test, message_and_margin<PolynomialLyapunovTest>);
   out.dwell_time = r.certified;
   out.uncertified_below = r.uncertified_below;
   out.cut_short = r.cut_short;
