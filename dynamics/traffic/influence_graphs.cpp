@@ -8,6 +8,7 @@
 #include <utility>
 #include "mast/common/assert.hpp"
 #include "mast/common/chunk_pool.hpp"
+#include "mast/dynamics/traffic/vehicle_chunks.hpp"
 
 namespace mast::dynamics::traffic {
 
@@ -15,16 +16,18 @@ namespace {
 
 using Lists = std::vector<std::vector<int>>;
 
-// Vehicles per chunk below which a loop stays on one thread (as in lane_less_simulation.cpp).
-constexpr int kMinVehiclesPerChunk = 256;
-
 struct Layering {
   std::vector<int> layer;  // per vehicle
   std::vector<int> order;  // every vehicle, in a topological order (sources first)
 };
 
+/// Vehicle i's name in messages: names[i], or i without names.
+int name_of(const std::vector<int>* names, int i) {
+  return names != nullptr && i >= 0 ? (*names)[static_cast<std::size_t>(i)] : i;
+}
+
 [[noreturn]] void cycle_error(const TrafficScene& scene, const Lists& in, const std::vector<int>& layer,
-                              const char* graph) {
+                              const char* graph, const std::vector<int>* names) {
   for (int i = 0; i < scene.size(); ++i) {
     if (layer[static_cast<std::size_t>(i)] >= 0) continue;
     int j = -1;
@@ -32,8 +35,8 @@ struct Layering {
       if (layer[static_cast<std::size_t>(c)] < 0) j = c;
     const Vehicle& a = scene.vehicles[static_cast<std::size_t>(i)];
     std::ostringstream msg;
-    msg << "influence graph " << graph << ": vehicles " << i << " (x = " << a.x << " m, y = " << a.y
-        << " m) and " << j << " lie on a cycle of cone edges: their footprints overlap";
+    msg << "influence graph " << graph << ": vehicles " << name_of(names, i) << " (x = " << a.x << " m, y = " << a.y
+        << " m) and " << name_of(names, j) << " lie on a cycle of cone edges: their footprints overlap";
     throw std::invalid_argument(msg.str());
   }
   MAST_UNREACHABLE("cycle_error: no vehicle left unlayered");
@@ -48,7 +51,8 @@ struct Layering {
 /// is not followed.
 template <class Key>
 Layering longest_path_layers(const TrafficScene& scene, const Lists& in, Key key, const char* graph,
-                             std::vector<int>& cached_order, const std::vector<int>* given = nullptr) {
+                             std::vector<int>& cached_order, const std::vector<int>* names,
+                             const std::vector<int>* given = nullptr) {
   const int n = scene.size();
   auto given_layer = [&](int i) { return given != nullptr ? (*given)[static_cast<std::size_t>(i)] : -1; };
   Layering out;
@@ -100,7 +104,7 @@ Layering longest_path_layers(const TrafficScene& scene, const Lists& in, Key key
     }
   }
   for (int i = 0; i < n; ++i)
-    if (out.layer[static_cast<std::size_t>(i)] < 0) cycle_error(scene, in, out.layer, graph);
+    if (out.layer[static_cast<std::size_t>(i)] < 0) cycle_error(scene, in, out.layer, graph, names);
   return out;
 }
 
@@ -161,13 +165,13 @@ bool layers_by_search(const Lists& in, std::vector<int>& layer, std::vector<std:
 /// One lateral side: layers from the road edge and the tight edges (weights set later).
 void lateral_side(const TrafficScene& scene, const Lists& cone, int edge, std::vector<int>& layer,
                   std::vector<std::vector<Influence>>& out, std::vector<int>& cached_order,
-                  const std::vector<int>* given) {
+                  const std::vector<int>* given, const std::vector<int>* names) {
   const int n = scene.size();
   std::vector<std::pair<int, std::size_t>> stack;
   if (!layers_by_search(cone, layer, stack, given)) {  // a cycle: reported with its vehicles
     layer = edge == kLeftEdge
-                ? longest_path_layers(scene, cone, [](const Vehicle& v) { return v.left(); }, "X (left cones)", cached_order).layer
-                : longest_path_layers(scene, cone, [](const Vehicle& v) { return -v.right(); }, "X (right cones)", cached_order).layer;
+                ? longest_path_layers(scene, cone, [](const Vehicle& v) { return v.left(); }, "X (left cones)", cached_order, names).layer
+                : longest_path_layers(scene, cone, [](const Vehicle& v) { return -v.right(); }, "X (right cones)", cached_order, names).layer;
   }
   out.resize(static_cast<std::size_t>(n));
   for (auto& l : out) l.clear();
@@ -232,6 +236,8 @@ void influence_graphs(const TrafficScene& scene, const ConeGraphs& cones,
     if (o.free_vehicles == FreeVehicles::error)
       throw std::invalid_argument("influence graphs: given layers need free_vehicles = preferred_speed");
   }
+  if (o.names != nullptr && o.names->size() != static_cast<std::size_t>(n))
+    throw std::invalid_argument("influence graphs: names do not match the scene's size");
   const std::vector<int>* given_left = o.given != nullptr ? &o.given->left : nullptr;
   const std::vector<int>* given_right = o.given != nullptr ? &o.given->right : nullptr;
   // The three layerings are independent: Y on the calling thread, both lateral sides on
@@ -268,7 +274,7 @@ void influence_graphs(const TrafficScene& scene, const ConeGraphs& cones,
     // In the order along the road (the Y edges point forward, so a sort by front, kept from
     // step to step, is a topological order); reachability is not settled through given layers
     // (FreeVehicles::preferred_speed, checked above).
-    Layering y = longest_path_layers(scene, ahead, by_front, "Y", g.order_y, o.given != nullptr ? &o.given->y : nullptr);
+    Layering y = longest_path_layers(scene, ahead, by_front, "Y", g.order_y, o.names, o.given != nullptr ? &o.given->y : nullptr);
     g.layer_y = std::move(y.layer);
     // Reachability from a_0^y: through a visible leader or a reachable modelled vehicle seen,
     // settled in the topological order of the layering.
@@ -282,7 +288,7 @@ void influence_graphs(const TrafficScene& scene, const ConeGraphs& cones,
         if (!r && o.free_vehicles == FreeVehicles::error && scene.vehicles[static_cast<std::size_t>(i)].modelled) {
           const Vehicle& a = scene.vehicles[static_cast<std::size_t>(i)];
           std::ostringstream msg;
-          msg << "influence graph Y: vehicle " << i << " (x = " << a.x << " m, y = " << a.y
+          msg << "influence graph Y: vehicle " << name_of(o.names, i) << " (x = " << a.x << " m, y = " << a.y
               << " m) has no path from the pseudo-leader a_0^y (Algorithm 7.2.1 assumes one): it sees "
               << ahead[static_cast<std::size_t>(i)].size() << " vehicle(s) ahead, none of them led, and the "
               << "pseudo-leader at y = " << o.leader_y << " m is " << o.leader_y - a.front()
@@ -312,13 +318,13 @@ void influence_graphs(const TrafficScene& scene, const ConeGraphs& cones,
       if (t == 0) {
         if (gl == nullptr || gl->redo_y) longitudinal();
       } else if (t == 1) {
-        if (gl == nullptr || gl->redo_left) lateral_side(scene, cones.left, kLeftEdge, g.layer_left, g.left, g.order_left, given_left);
+        if (gl == nullptr || gl->redo_left) lateral_side(scene, cones.left, kLeftEdge, g.layer_left, g.left, g.order_left, given_left, o.names);
       } else if (gl == nullptr || gl->redo_right) {
-        lateral_side(scene, cones.right, kRightEdge, g.layer_right, g.right, g.order_right, given_right);
+        lateral_side(scene, cones.right, kRightEdge, g.layer_right, g.right, g.order_right, given_right, o.names);
       }
     }
   };
-  if (pool != nullptr && pool->threads() > 1 && n >= 2 * kMinVehiclesPerChunk) {
+  if (pool != nullptr && pool->threads() > 1 && static_cast<std::size_t>(n) >= 2 * kMinVehiclesPerChunk) {
     pool->for_chunks(3, 1, task);
   } else {
     task(0, 3);

@@ -98,6 +98,9 @@ struct InfluenceOptions {
   // is not settled through a given vehicle).
   const GivenLayers* given = nullptr;
   bool weights = true;  // false: every edge keeps weight 1 until reweight is called
+  // Optional, sized to the scene: the ids that name its vehicles in error messages (a road
+  // segment's global ids); nullptr: their indices in the scene.
+  const std::vector<int>* names = nullptr;
 };
 
 /// Per vehicle (layers for every vehicle; neighbour lists empty for unmodelled ones). Neighbour

@@ -13,14 +13,13 @@
 #include <tuple>
 
 #include "mast/common/chunk_pool.hpp"
+#include "mast/dynamics/traffic/vehicle_chunks.hpp"
 #include "mast/dynamics/integrators/rk4.hpp"
 
 namespace mast::dynamics::traffic {
 
 namespace {
 
-// Vehicles per chunk below which a loop stays on one thread (as in lane_less_simulation.cpp).
-constexpr std::size_t kMinVehiclesPerChunk = 256;
 constexpr int kListEnd = INT_MIN;  // separates the Y, left and right lists of a neighbour set
 constexpr long kMaxLayerRounds = 64;  // plus twice the ranks: see the layer iteration
 
@@ -128,6 +127,18 @@ LaneLessSegmentsResult simulate_lane_less_segments(const TrafficScene& scene, co
     const auto k = static_cast<std::size_t>(r) * static_cast<std::size_t>(n) / static_cast<std::size_t>(ranks);
     cut[static_cast<std::size_t>(r)] = (fronts[k - 1] + fronts[k]) / 2;
   }
+  // Tied fronts at a cut all go to the segment ahead (ownership is lo <= front < hi), which can
+  // leave a segment with none: the same error on every rank, from the shared scene.
+  for (int r = 0; r < ranks; ++r) {
+    const auto lo = std::lower_bound(fronts.begin(), fronts.end(), cut[static_cast<std::size_t>(r)]);
+    const auto hi = std::lower_bound(fronts.begin(), fronts.end(), cut[static_cast<std::size_t>(r) + 1]);
+    if (lo == hi) {
+      std::ostringstream msg;
+      msg << "segment " << r << " of " << ranks << " owns no vehicle at t = 0: the fronts tie at y = "
+          << cut[static_cast<std::size_t>(r) + 1] << " m; use fewer ranks";
+      unsupported(msg.str());
+    }
+  }
   for (int r = 1; r + 1 < ranks; ++r) {
     const double length = cut[static_cast<std::size_t>(r) + 1] - cut[static_cast<std::size_t>(r)];
     if (!(length >= halo + max_length)) {
@@ -144,12 +155,7 @@ LaneLessSegmentsResult simulate_lane_less_segments(const TrafficScene& scene, co
   double lo = lo0, hi = hi0;  // at the current update
   traffic.cut_back = lo0, traffic.cut_front = hi0, traffic.halo = halo, traffic.cut_speed = cut_speed;
 
-  double leader_y0 = o.leader_y0;
-  if (std::isnan(leader_y0)) {
-    double foremost = -std::numeric_limits<double>::infinity();
-    for (const Vehicle& v : scene.vehicles) foremost = std::max(foremost, v.y);
-    leader_y0 = foremost + p.g_y + p.k_tilde * p.v_y0;
-  }
+  const double leader_y0 = initial_leader_y(scene, o);  // every vehicle is modelled
   auto leader_at = [&](double t) { return leader_y0 + p.v_y0 * t; };
 
   // Owned vehicles, ascending ids: state (x, y, vx, vy) and the neighbour sets of the last
@@ -325,9 +331,17 @@ LaneLessSegmentsResult simulate_lane_less_segments(const TrafficScene& scene, co
     }
     const double beyond = off_road(local);
     if (beyond > max_width) {
+      std::size_t worst = 0;
+      double reach = -std::numeric_limits<double>::infinity();
+      for (std::size_t l = 0; l < local.vehicles.size(); ++l) {
+        const Vehicle& v = local.vehicles[l];
+        const double r = std::max(-v.left(), v.right() - local.road.width);
+        if (r > reach) reach = r, worst = l;
+      }
       std::ostringstream msg;
-      msg << "lane-less segments: a footprint reaches " << beyond << " m beyond a road edge, more than the widest vehicle ("
-          << max_width << " m): the halo no longer covers its side cones";
+      msg << "lane-less segments: vehicle " << gid[worst] << "'s footprint reaches " << beyond
+          << " m beyond a road edge, more than the widest vehicle (" << max_width
+          << " m): the halo no longer covers its side cones";
       fail(t, msg.str());
     }
     return beyond;
@@ -413,12 +427,13 @@ LaneLessSegmentsResult simulate_lane_less_segments(const TrafficScene& scene, co
     io.free_vehicles = o.free_vehicles;
     io.min_distance = o.min_distance;
     io.given = &given;
+    io.names = &gid;  // errors name the vehicles by their ids in the whole scene
     io.weights = false;  // once, after the layers have settled
     given.redo_y = given.redo_left = given.redo_right = true;
     if (error.empty()) {
       try {
         cone_graphs(local, cone_options, ConeSearch::sorted_y, cones, pool.get());
-      } catch (const std::invalid_argument& e) {
+      } catch (const std::exception& e) {  // any: the other ranks must hear of it, not wait
         fail(t, e.what());
       }
     }
@@ -427,7 +442,7 @@ LaneLessSegmentsResult simulate_lane_less_segments(const TrafficScene& scene, co
       if (compute && error.empty()) {
         try {
           influence_graphs(local, cones, cone_options, io, graph, pool.get());
-        } catch (const std::invalid_argument& e) {
+        } catch (const std::exception& e) {
           fail(t, e.what());
         }
       }
@@ -491,8 +506,8 @@ LaneLessSegmentsResult simulate_lane_less_segments(const TrafficScene& scene, co
 
   const LaneLessFrame frame{&graph, &rows, &row_of, &local.vehicles, scene.road.width};
 
-  const long updates = std::lround(std::ceil(o.duration / o.step - 1e-9));
-  const long every = o.output_interval > 0 ? std::lround(o.output_interval / o.step) : 0;
+  const LaneLessUpdates counts = lane_less_updates(o);
+  const long updates = counts.updates, every = counts.every;
   double max_off_road = 0;
   prepare(0, false);
   sample(0);

@@ -15,24 +15,33 @@
 namespace mast::experiments {
 namespace {
 
-/// MPI initialised for the object's life (finalised by its destructor).
+/// MPI initialised for the object's life: finalised by its destructor when it started MPI, left
+/// running when MPI was already up (a host program's, or another session's).
 class MpiSession {
  public:
   MpiSession() {
     int initialised = 0;
     PMPI_Initialized(&initialised);
-    if (!initialised && PMPI_Init(nullptr, nullptr) != MPI_SUCCESS) throw std::runtime_error("PMPI_Init failed");
+    if (!initialised) {
+      if (PMPI_Init(nullptr, nullptr) != MPI_SUCCESS) throw std::runtime_error("PMPI_Init failed");
+      started_ = true;
+    }
     PMPI_Initialized(&initialised);
     if (!initialised) throw std::runtime_error("PMPI_Init returned but MPI is not initialised");
     PMPI_Comm_rank(MPI_COMM_WORLD, &rank_);
     PMPI_Comm_size(MPI_COMM_WORLD, &size_);
   }
-  ~MpiSession() { PMPI_Finalize(); }
+  ~MpiSession() {
+    if (started_) PMPI_Finalize();
+  }
   MpiSession(const MpiSession&) = delete;
   MpiSession& operator=(const MpiSession&) = delete;
 
  protected:
   int rank_ = 0, size_ = 1;
+
+ private:
+  bool started_ = false;
 };
 
 /// A gather of variable lengths: every rank's vector of T on rank 0 (empty elsewhere).
@@ -89,6 +98,9 @@ class MpiSegmentLink : public dynamics::traffic::SegmentLink, private MpiSession
     constexpr int kBackward = 1, kForward = 2;  // tags: the direction a message travels
     const int back = rank_ > 0 ? rank_ - 1 : MPI_PROC_NULL;
     const int front = rank_ + 1 < size_ ? rank_ + 1 : MPI_PROC_NULL;
+    for (const auto* v : {&to_back, &to_front})
+      if (v->size() > static_cast<std::size_t>(std::numeric_limits<int>::max()))
+        throw std::length_error("MPI message of " + std::to_string(v->size()) + " values: more than an int counts");
     MPI_Request sent[2];
     PMPI_Isend(to_back.data(), static_cast<int>(to_back.size()), MPI_DOUBLE, back, kBackward, MPI_COMM_WORLD, &sent[0]);
     PMPI_Isend(to_front.data(), static_cast<int>(to_front.size()), MPI_DOUBLE, front, kForward, MPI_COMM_WORLD, &sent[1]);

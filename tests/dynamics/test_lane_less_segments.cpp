@@ -157,6 +157,14 @@ TEST(LaneLessSegments, OptionsItCannotHonourFailOnEveryRankWithTheirName) {
   // + the longest vehicle (4.5 m).
   TrafficScene short_road = grid_scene(45, 100, 12, 3, VehicleMix{}, 0.5, 10, 1);
   expect_error(options(), short_road, 3, "segment 1 of 3 is");
+  // Three fronts tied where the cut falls: they all go ahead of it, the segment behind owns none.
+  TrafficScene tied;
+  for (int i = 0; i < 4; ++i) {
+    Vehicle v;
+    v.x = 2 + 4 * (i % 3), v.y = i < 3 ? 0 : 50, v.vy = 10;
+    tied.vehicles.push_back(v);
+  }
+  expect_error(options(), tied, 2, "segment 0 of 2 owns no vehicle at t = 0: the fronts tie at y = 2.25 m");
 }
 
 TEST(LaneLessSegments, AVehicleThatJumpsAWholeSegmentStopsEveryRank) {
@@ -175,6 +183,40 @@ TEST(LaneLessSegments, AVehicleThatJumpsAWholeSegmentStopsEveryRank) {
     named += e.find("vehicle 0 (front at y = ") != std::string::npos && e.find("crossed a whole segment") != std::string::npos;
   }
   EXPECT_EQ(named, 1);  // the rank that received it names it; the others say another rank failed
+}
+
+TEST(LaneLessSegments, AFootprintFarOffTheRoadStopsEveryRankNamingIt) {
+  // 20 m across the road in one update of 0.1 s: beyond the edge by more than the widest
+  // vehicle, where the halo no longer covers the side cones.
+  TrafficScene scene = moving_scene(3);
+  scene.vehicles[5].vx = 200;
+  const SegmentRun run = run_segments(scene, options(), 2);
+  int named = 0;
+  for (const std::string& e : run.errors) {
+    EXPECT_NE(e, "");
+    named += e.find("vehicle 5's footprint reaches") != std::string::npos;
+  }
+  EXPECT_GE(named, 1);  // the ranks that hold it; any other says another rank failed
+}
+
+TEST(LaneLessSegments, ACycleInsideASegmentIsReportedWithTheWholeScenesIds) {
+  // 60 vehicles on 400 m (the cut near y = 200 m) and two cars with the same sides overlapping
+  // at y = 350 m, ids 60 and 61: the back segment does not hold them, and the front segment's
+  // scene holds about half the vehicles, so its own indices of the two are far below 60, yet
+  // its error is the one-rank run's, ids and all.
+  TrafficScene scene = grid_scene(60, 400, 12, 3, VehicleMix{}, 0.5, 10, 1);
+  for (double y : {350.0, 351.0}) {
+    Vehicle v;
+    v.x = 6, v.y = y, v.vy = 10;
+    scene.vehicles.push_back(v);
+  }
+  const LaneLessOptions o = options();
+  const std::string one = mast::testing::error_of([&] { simulate_lane_less(scene, {}, o); });
+  ASSERT_PRED_FORMAT2(mast::testing::HasSubstr, one, "lie on a cycle of cone edges");
+  const std::string cause = one.substr(one.find("influence graph"));
+  const SegmentRun run = run_segments(scene, o, 2);
+  EXPECT_PRED_FORMAT2(mast::testing::HasSubstr, run.errors[0], "another rank failed");
+  EXPECT_PRED_FORMAT2(mast::testing::HasSubstr, run.errors[1], cause);
 }
 
 TEST(LaneLessSegments, ACycleAcrossACutIsAnErrorOnEveryRankAsOnOne) {
