@@ -15,12 +15,12 @@ py::object to_python(const nlohmann::json& j) {
     case nlohmann::json::value_t::array: {
       py::list out;
       for (const auto& e : j) out.append(to_python(e));
-      return std::move(out);
+      return out;
     }
     case nlohmann::json::value_t::object: {
       py::dict out;
       for (const auto& [k, v] : j.items()) out[py::str(k)] = to_python(v);
-      return std::move(out);
+      return out;
     }
     default: return py::none();  // binary and discarded values do not occur in mast's documents
   }

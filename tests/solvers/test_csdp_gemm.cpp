@@ -34,7 +34,9 @@ Eigen::MatrixXd call_dgemm(char ta, char tb, const Eigen::MatrixXd& a, const Eig
   bp.topRows(b.rows()) = b;
   cp.topRows(m) = c0;
   dgemm_(&ta, &tb, &m, &n, &k, &alpha, ap.data(), &lda, bp.data(), &ldb, &beta, cp.data(), &ldc);
-  if (pad > 0) EXPECT_TRUE((cp.bottomRows(pad).array() == 7.0).all()) << "wrote outside C";
+  if (pad > 0) {
+    EXPECT_TRUE((cp.bottomRows(pad).array() == 7.0).all()) << "wrote outside C";
+  }
   return cp.topRows(m);
 }
 
