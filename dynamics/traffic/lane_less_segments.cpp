@@ -329,22 +329,15 @@ LaneLessSegmentsResult simulate_lane_less_segments(const TrafficScene& scene, co
       v.x = x[0], v.y = x[1], v.vx = x[2], v.vy = x[3];
       s.segment<4>(static_cast<Eigen::Index>(4 * row)) << x[0], x[1], x[2], x[3];
     }
-    const double beyond = off_road(local);
-    if (beyond > max_width) {
-      std::size_t worst = 0;
-      double reach = -std::numeric_limits<double>::infinity();
-      for (std::size_t l = 0; l < local.vehicles.size(); ++l) {
-        const Vehicle& v = local.vehicles[l];
-        const double r = std::max(-v.left(), v.right() - local.road.width);
-        if (r > reach) reach = r, worst = l;
-      }
+    const OffRoad beyond = farthest_off_road(local);
+    if (beyond.reach > max_width) {
       std::ostringstream msg;
-      msg << "lane-less segments: vehicle " << gid[worst] << "'s footprint reaches " << beyond
-          << " m beyond a road edge, more than the widest vehicle (" << max_width
+      msg << "lane-less segments: vehicle " << gid[static_cast<std::size_t>(beyond.vehicle)] << "'s footprint reaches "
+          << beyond.reach << " m beyond a road edge, more than the widest vehicle (" << max_width
           << " m): the halo no longer covers its side cones";
       fail(t, msg.str());
     }
-    return beyond;
+    return beyond.reach;
   };
 
   // Overlaps at t: each rank summarises the pairs whose smaller id it owns (their number and

@@ -53,11 +53,16 @@ void validate_scene(const TrafficScene& scene, bool on_road) {
   }
 }
 
-double off_road(const TrafficScene& scene) {
-  double out = 0;
-  for (const Vehicle& v : scene.vehicles)
-    out = std::max({out, -v.left(), v.right() - scene.road.width});
+OffRoad farthest_off_road(const TrafficScene& scene) {
+  OffRoad out;
+  for (int i = 0; i < scene.size(); ++i) {
+    const Vehicle& v = scene.vehicles[static_cast<std::size_t>(i)];
+    const double reach = std::max(-v.left(), v.right() - scene.road.width);
+    if (reach > out.reach) out.reach = reach, out.vehicle = i;
+  }
   return out;
 }
+
+double off_road(const TrafficScene& scene) { return farthest_off_road(scene).reach; }
 
 }  // namespace mast::dynamics::traffic

@@ -45,7 +45,15 @@ struct TrafficScene {
 /// centres, 7.3.3) may push a footprint slightly over an edge, which is measured, not an error.
 void validate_scene(const TrafficScene& scene, bool on_road = true);
 
-/// How far the footprints reach beyond the road edges (m, 0 when all are on the road).
+/// How far the footprints reach beyond the road edges (m, 0 when all are on the road), and the
+/// first vehicle that reaches that far (-1 when all are on the road).
+struct OffRoad {
+  double reach = 0;
+  int vehicle = -1;
+};
+OffRoad farthest_off_road(const TrafficScene& scene);
+
+/// farthest_off_road(scene).reach.
 double off_road(const TrafficScene& scene);
 
 }  // namespace mast::dynamics::traffic
